@@ -1,0 +1,45 @@
+//! Inter-UAV collision penalty J_col (eq. 20–21, ERRATA formula 2):
+//! E(g_ij, ω) with g_ij = ξ_pr − ‖p_i − p_j‖ (3-D distance) for one neighbour j.
+
+use super::relaxed::relaxed;
+use super::{Need, StageModel, StageVars, P, W};
+use crate::geometry::Vec3;
+use crate::scenario::Penalty;
+
+/// Adds J_col for a neighbour at `p_j` (fixed). The curvature model is Gauss-Newton:
+/// E_gg·∇g∇gᵀ, dropping E_g·∇²g (g is concave in p, so dropping it keeps the model PSD).
+#[inline]
+pub fn add(xi_pr: f64, p_j: &Vec3, pen: &Penalty, z: &StageVars, need: Need, m: &mut StageModel) {
+    let rel = z.p - p_j;
+    let dist = rel.norm();
+    let e = relaxed(xi_pr - dist, z.omega, pen);
+    if e.value == 0.0 {
+        return;
+    }
+    m.value += e.value;
+    if need >= Need::Gradient {
+        // ∇_p g = −rel/‖rel‖; on top of the neighbour any direction is a subgradient.
+        let grad_g = if dist > 1e-12 { -rel / dist } else { Vec3::new(-1.0, 0.0, 0.0) };
+        m.add_grad3(P, &grad_g, e.dg);
+        m.grad[W] += e.domega;
+        if need >= Need::Hessian {
+            m.add_outer3(P, &grad_g, e.dgg);
+            m.add_cross_omega3(P, &grad_g, e.dgw);
+            m.hess[(W, W)] += e.dww;
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::cost::fd;
+
+    #[test]
+    fn gradient_matches_finite_differences() {
+        let pen = Penalty { alpha: 1.5, gamma: 3.0, w: 0.3, beta: 3.0, delta: 1e8, omega_min: 1e-6, omega_max: 1.0 };
+        let pj = Vec3::new(0.2, 0.1, 1.0);
+        let z = StageVars { p: Vec3::new(0.0, 0.0, 1.05), v: Vec3::zeros(), a: Vec3::zeros(), omega: 0.05 };
+        fd::check(|z, n, m| add(0.35, &pj, &pen, z, n, m), &z, 1e-6);
+    }
+}

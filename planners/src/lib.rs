@@ -1,0 +1,30 @@
+//! # planners — the domain of swarmbench and the planners it compares
+//!
+//! This crate holds everything a planner needs and nothing about running experiments:
+//! the scenario description ([`scenario`]), the vehicle model ([`dynamics`], [`attitude`]),
+//! the stage cost and exact-penalty terms of Cui, Zeng & Li (Drones 2026) ([`cost`]), the
+//! per-UAV nonlinear program ([`nlp`]) and its native solver ([`solver`]), the [`Planner`]
+//! trait through which the closed-loop runner drives any planner, the planners themselves
+//! ([`dnmpc`], …) and the one [`registry`] that names them.
+//!
+//! Sign conventions follow `../shared/paper/ERRATA.md`; each reconstructed formula is a named
+//! function in [`cost`] whose doc comment quotes the reading it implements.
+
+pub mod attitude;
+pub mod cost;
+pub mod dnmpc;
+pub mod dynamics;
+pub mod error;
+pub mod geometry;
+pub mod nlp;
+pub mod obstacle;
+pub mod planner;
+pub mod registry;
+pub mod scenario;
+pub mod solver;
+pub mod trajectory;
+
+pub use error::{FieldError, InputError};
+pub use geometry::Vec3;
+pub use planner::{Complexity, NeighbourInfo, Observation, Planner, SolveStatus, UavPlan, UavState};
+pub use scenario::Scenario;

@@ -1,0 +1,52 @@
+//! The parameters of one UAV's NLP, taken from the scenario.
+
+use crate::error::FieldError;
+use crate::scenario::{validate, Bounds, Horizon, ObstaclePenalty, Penalty, Scenario, Weights};
+use serde::{Deserialize, Serialize};
+
+/// Everything the NLP needs besides states, neighbours and obstacles.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct NlpParams {
+    pub horizon: Horizon,
+    pub bounds: Bounds,
+    pub weights: Weights,
+    pub penalty: Penalty,
+    pub obstacle_penalty: ObstaclePenalty,
+    /// ξ_pr, m.
+    pub xi_pr: f64,
+}
+
+impl NlpParams {
+    pub fn from_scenario(s: &Scenario) -> Self {
+        Self {
+            horizon: s.horizon,
+            bounds: s.bounds,
+            weights: s.weights,
+            penalty: s.penalty,
+            obstacle_penalty: s.obstacle_penalty,
+            xi_pr: s.safety.xi_pr,
+        }
+    }
+
+    /// Stage length h = T/N.
+    pub fn h(&self) -> f64 {
+        self.horizon.horizon_s / self.horizon.stages as f64
+    }
+
+    /// Number of decision variables 3M + 1.
+    pub fn dim(&self) -> usize {
+        3 * self.horizon.segments + 1
+    }
+
+    /// The same rules as a scenario file's sections.
+    pub fn validate(&self, prefix: &str) -> Result<(), FieldError> {
+        let re = |e: FieldError| FieldError::new(format!("{prefix}{}", e.field), e.reason);
+        validate::horizon(&self.horizon).map_err(re)?;
+        validate::bounds(&self.bounds).map_err(re)?;
+        validate::weights(&self.weights).map_err(re)?;
+        validate::penalty(&self.penalty).map_err(re)?;
+        validate::obstacle_penalty(&self.obstacle_penalty).map_err(re)?;
+        validate::positive(&format!("{prefix}xi_pr"), self.xi_pr)
+    }
+}

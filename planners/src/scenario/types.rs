@@ -1,0 +1,195 @@
+//! The serde types of a scenario file. Every struct rejects unknown fields.
+
+use crate::geometry::Vec3;
+use serde::{Deserialize, Serialize};
+
+/// One closed-loop flight set-up.
+#[derive(Debug, Clone, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Scenario {
+    /// Short identifier, written in the `scenario` column of results.
+    pub name: String,
+    /// Free text: where the numbers come from.
+    #[serde(default)]
+    pub description: String,
+    pub horizon: Horizon,
+    pub termination: Termination,
+    pub bounds: Bounds,
+    pub weights: Weights,
+    pub penalty: Penalty,
+    pub obstacle_penalty: ObstaclePenalty,
+    pub safety: Safety,
+    pub vehicle: Vehicle,
+    #[serde(default)]
+    pub formation: Formation,
+    /// The UAVs, in order; UAV k of the paper is `uav[k-1]`.
+    #[serde(rename = "uav")]
+    pub uavs: Vec<UavSpec>,
+    /// Vertical cylinders.
+    #[serde(rename = "obstacle", default)]
+    pub obstacles: Vec<ObstacleSpec>,
+    /// Additive acceleration disturbance on the plant (none by default).
+    #[serde(default)]
+    pub disturbance: Disturbance,
+}
+
+/// Prediction horizon and its discretisation (paper Section 3.2, eq. 23).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Horizon {
+    /// T, the prediction horizon length in seconds.
+    pub horizon_s: f64,
+    /// N, the number of integration stages over the horizon (h = T/N).
+    pub stages: usize,
+    /// Δ, the control (feedback) period in seconds: each plan's first input is held for Δ.
+    pub control_period_s: f64,
+    /// M, the number of piecewise-constant control segments; N must be a multiple of M.
+    pub segments: usize,
+}
+
+/// When a flight ends.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Termination {
+    /// All UAVs within this distance (m) of their targets ends the flight as reached.
+    pub tolerance_m: f64,
+    /// Simulated-time cap (s); hitting it is recorded as `reached = false`.
+    pub time_cap_s: f64,
+}
+
+/// Per-axis velocity and acceleration boxes (ERRATA, formula 6).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Bounds {
+    pub v_min: Vec3,
+    pub v_max: Vec3,
+    pub a_min: Vec3,
+    pub a_max: Vec3,
+}
+
+/// Stage-cost weights β1 (target), β2 (formation), β3 (control) of eq. (12).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Weights {
+    pub beta1: f64,
+    pub beta2: f64,
+    pub beta3: f64,
+}
+
+/// Exact-penalty parameters (eq. 16, 21, 22; ERRATA formulas 1, 2, 7).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Penalty {
+    /// α > 1: the penalty weight is ω^(−α).
+    pub alpha: f64,
+    /// γ > 2: the relaxation is ω^γ·W.
+    pub gamma: f64,
+    /// W > 0: relaxation weight.
+    #[serde(rename = "W")]
+    pub w: f64,
+    /// β > 2: exponent of the δ·ω^β term of the objective.
+    pub beta: f64,
+    /// δ > 0: weight of ω^β.
+    pub delta: f64,
+    /// Lower bound of ω (a choice, ERRATA formula 7: 1e-6).
+    pub omega_min: f64,
+    /// Upper bound of ω (ERRATA formula 7: 1).
+    pub omega_max: f64,
+}
+
+/// Obstacle-avoidance term parameters (eq. 17–19).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ObstaclePenalty {
+    /// ε > 0, smoothing constant of the repulsion.
+    pub epsilon: f64,
+    /// D > 0, the bound of the repulsion.
+    #[serde(rename = "D")]
+    pub d: f64,
+    /// λ ≥ 0, weight of the approach-velocity factor.
+    pub lambda: f64,
+}
+
+/// Separation requirements.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Safety {
+    /// ξ_pr, the minimum inter-UAV distance (3-D), m.
+    pub xi_pr: f64,
+}
+
+/// Vehicle parameters for the reference attitude of eq. (2)–(3).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Vehicle {
+    /// Mass m in kg (it cancels in eq. 2–3 but is part of the model).
+    pub mass_kg: f64,
+    /// Reference yaw ψ_c in radians, fixed in advance.
+    pub yaw_rad: f64,
+    /// Gravitational acceleration g, m/s².
+    pub gravity_m_s2: f64,
+}
+
+/// The formation: offsets θ_ij given explicitly, or derived from the targets.
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Formation {
+    /// θ_ij = p_i,tgt − p_j,tgt for every ordered pair (ignores `offset`).
+    #[serde(default)]
+    pub from_targets: bool,
+    /// Explicit offsets; pairs not listed carry no formation cost.
+    #[serde(rename = "offset", default)]
+    pub offsets: Vec<Offset>,
+}
+
+/// One desired offset θ_ij: the position of UAV i relative to UAV j (1-based, as the paper).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Offset {
+    pub i: usize,
+    pub j: usize,
+    pub theta: Vec3,
+}
+
+/// One UAV: initial state and target.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct UavSpec {
+    pub position: Vec3,
+    pub velocity: Vec3,
+    pub target_position: Vec3,
+    pub target_velocity: Vec3,
+}
+
+/// A vertical cylinder obstacle, static unless `motion` is given.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ObstacleSpec {
+    /// Axis position (x, y) at t = 0, m.
+    pub center: [f64; 2],
+    /// Safety radius ξ_l^r, m: the horizontal distance a UAV must keep from the axis.
+    pub radius: f64,
+    #[serde(default)]
+    pub motion: Option<Motion>,
+}
+
+/// How an obstacle's axis moves.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(tag = "kind", rename_all = "snake_case", deny_unknown_fields)]
+pub enum Motion {
+    /// Back and forth along the segment from `center` to `to`, at constant `speed_m_s`,
+    /// turning around instantly at both ends.
+    BackAndForth { to: [f64; 2], speed_m_s: f64 },
+}
+
+/// Additive acceleration disturbance on the plant (paper Fig. 10).
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
+#[serde(tag = "kind", rename_all = "snake_case", deny_unknown_fields)]
+pub enum Disturbance {
+    #[default]
+    None,
+    /// d(t) = amplitude·sin(2π·frequency·t + phase_k) on each axis k listed in `axes`.
+    Sinusoidal { amplitude: f64, frequency_hz: f64, axes: Vec<usize> },
+    /// Independent zero-mean Gaussian samples per step and axis, clipped to ±clip.
+    Gaussian { variance: f64, clip: f64, axes: Vec<usize> },
+}
