@@ -8,7 +8,7 @@
 
 use super::instance::Instance;
 use super::objective::{evaluate, predict, Workspace};
-use crate::cost::stage::{stage_parts, CostParts};
+use crate::cost::stage::{horizon_parts, CostParts};
 use crate::cost::Need;
 use crate::solver::projected_newton::{BoxProblem, Outcome, ProjectedNewton, Report};
 use crate::trajectory::Trajectory;
@@ -118,13 +118,9 @@ pub fn finish(inst: &Instance, x: Vec<f64>, report: Report, ws: &mut Workspace) 
 
 /// h·Σ_q of the unweighted stage-cost parts along `traj` against the instance's neighbours.
 pub fn trajectory_parts(inst: &Instance, traj: &Trajectory) -> CostParts {
-    let h = inst.params.h();
-    let mut sum = CostParts::default();
-    for q in 0..inst.params.horizon.stages {
-        let nb = inst.neighbours.iter().filter_map(|n| n.theta.as_ref().map(|t| (&n.positions[q], t)));
-        sum.add(&stage_parts(&traj.p[q], &traj.v[q], &traj.a[q], &inst.target.p, &inst.target.v, nb).scaled(h));
-    }
-    sum
+    let nb: Vec<(&[crate::Vec3], crate::Vec3)> =
+        inst.neighbours.iter().filter_map(|n| n.theta.map(|t| (&n.positions[..], t))).collect();
+    horizon_parts(traj, &inst.target.p, &inst.target.v, &nb)
 }
 
 /// Whether a solve's outcome is usable as is.

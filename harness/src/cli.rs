@@ -1,0 +1,118 @@
+//! The `swarmbench` command line. Exit codes: 0 ok, 1 run error, 2 bad input.
+
+use crate::error::{Error, Result};
+use crate::execute::{execute, ExecuteOptions};
+use crate::experiment::Experiment;
+use clap::{Parser, Subcommand};
+use planners::nlp::{objective::Workspace, solve_instance, Instance};
+use planners::solver::{ProjectedNewton, Settings};
+use std::io::IsTerminal;
+use std::path::PathBuf;
+
+#[derive(Debug, Parser)]
+#[command(name = "swarmbench", version, about = "Benchmark and comparison harness for UAV-swarm trajectory planners")]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Debug, Subcommand)]
+enum Command {
+    /// Run an experiment file and write its results into OUT/<experiment name>/.
+    Run {
+        experiment: PathBuf,
+        #[arg(long, default_value = "results")]
+        out: PathBuf,
+        /// Write every K-th step's per-UAV NLP instances (JSON) into OUT/<name>/instances/.
+        #[arg(long, value_name = "K")]
+        dump_instances: Option<usize>,
+    },
+    /// List the registered planners and the experiment files.
+    List {
+        #[arg(long, default_value = "experiments")]
+        experiments: PathBuf,
+    },
+    /// Solve one UAV's NLP from a JSON instance and print the result as JSON.
+    Solve {
+        #[arg(long)]
+        instance: PathBuf,
+    },
+}
+
+/// Parses the arguments, runs the command, prints errors; returns the exit code.
+pub fn main() -> i32 {
+    let cli = match Cli::try_parse() {
+        Ok(c) => c,
+        Err(e) => {
+            let _ = e.print();
+            return if e.use_stderr() { 2 } else { 0 };
+        }
+    };
+    match dispatch(cli.command) {
+        Ok(()) => 0,
+        Err(e) => {
+            eprintln!("swarmbench: {e}");
+            e.exit_code()
+        }
+    }
+}
+
+fn dispatch(cmd: Command) -> Result<()> {
+    match cmd {
+        Command::Run { experiment, out, dump_instances } => {
+            let exp = Experiment::load(&experiment)?;
+            let opts = ExecuteOptions { out, dump_instances, progress: std::io::stderr().is_terminal() };
+            let summaries = execute(&exp, &opts)?;
+            for s in &summaries {
+                println!(
+                    "{}: reached={} t_final={:.2}s avg_trajectory_cost={:.4} median_step={:.1}µs min_obstacle={:.3} min_inter_uav={:.3}",
+                    s.planner, s.reached, s.t_final_s, s.avg_trajectory_cost, s.median_step_time_s * 1e6, s.min_obstacle_distance, s.min_inter_uav_distance
+                );
+            }
+            println!("wrote {}", opts.out.join(&exp.name).display());
+            Ok(())
+        }
+        Command::List { experiments } => {
+            println!("planners:");
+            for p in planners::registry::PLANNERS {
+                println!("  {:<14} {}", p.name, p.summary);
+            }
+            println!("experiments in {}:", experiments.display());
+            let mut files: Vec<_> = std::fs::read_dir(&experiments)
+                .map_err(Error::io(format!("reading {}", experiments.display())))?
+                .filter_map(|e| e.ok().map(|e| e.path()))
+                .filter(|p| p.extension().is_some_and(|x| x == "toml"))
+                .collect();
+            files.sort();
+            for f in files {
+                match Experiment::load(&f) {
+                    Ok(e) => println!("  {:<24} {}", e.name, e.description),
+                    Err(err) => println!("  {:<24} (invalid: {err})", f.display()),
+                }
+            }
+            Ok(())
+        }
+        Command::Solve { instance } => {
+            let inst = Instance::load(&instance)?;
+            let mut ws = Workspace::for_instance(&inst);
+            let mut solver = ProjectedNewton::new(inst.params.dim(), Settings::default());
+            let t0 = std::time::Instant::now();
+            let sol = solve_instance(&inst, &mut ws, &mut solver);
+            let solve_time_s = t0.elapsed().as_secs_f64();
+            let m = inst.params.horizon.segments;
+            let out = serde_json::json!({
+                "sigma": &sol.x[..3 * m],
+                "omega": sol.x[3 * m],
+                "objective": sol.objective,
+                "cost": sol.cost,
+                "parts": { "target": sol.parts.target, "formation": sol.parts.formation, "control": sol.parts.control },
+                "status": format!("{:?}", sol.report.outcome).to_lowercase(),
+                "iterations": sol.report.iterations,
+                "evaluations": sol.report.evaluations,
+                "solve_time_s": solve_time_s,
+            });
+            println!("{}", serde_json::to_string_pretty(&out).expect("json"));
+            Ok(())
+        }
+    }
+}

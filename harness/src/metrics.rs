@@ -1,0 +1,221 @@
+//! The summary row of a run (definitions in ERRATA, "Metrics", and the README's column list).
+
+use crate::records::{RunRecord, StepRecord};
+use crate::tables::{Cell, Row};
+use planners::{Scenario, UavState};
+
+/// Per-run metrics.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Summary {
+    pub planner: String,
+    pub scenario: String,
+    pub seed: u64,
+    pub reached: bool,
+    pub t_final_s: f64,
+    pub steps: usize,
+    /// Mean over steps and UAVs of J_i(t).
+    pub avg_trajectory_cost: f64,
+    /// Σ_k J_i(t_k)·Δ, averaged over UAVs.
+    pub accumulated_trajectory_cost: f64,
+    pub avg_step_time_s: f64,
+    pub median_step_time_s: f64,
+    pub max_step_time_s: f64,
+    pub p99_step_time_s: f64,
+    pub min_obstacle_distance: f64,
+    pub min_inter_uav_distance: f64,
+    pub rms_formation_error: f64,
+    pub control_effort: f64,
+    /// Σ over UAVs and steps of the unweighted parts of J_i(t_k), times Δ.
+    pub j_tgt: f64,
+    pub j_form: f64,
+    pub j_ctrl: f64,
+    pub decision_vars: usize,
+    pub constraints: usize,
+    pub complexity: f64,
+    pub solver_failures: usize,
+    pub saturated_inputs: usize,
+    pub mean_iterations: f64,
+}
+
+/// Nearest-rank percentile of sorted values.
+pub fn percentile(sorted: &[f64], pct: f64) -> f64 {
+    if sorted.is_empty() {
+        return f64::NAN;
+    }
+    let rank = ((pct / 100.0) * sorted.len() as f64).ceil() as usize;
+    sorted[rank.clamp(1, sorted.len()) - 1]
+}
+
+/// Median of sorted values.
+pub fn median(sorted: &[f64]) -> f64 {
+    match sorted.len() {
+        0 => f64::NAN,
+        n if n % 2 == 1 => sorted[n / 2],
+        n => 0.5 * (sorted[n / 2 - 1] + sorted[n / 2]),
+    }
+}
+
+fn mean(xs: impl Iterator<Item = f64>) -> f64 {
+    let (s, n) = xs.fold((0.0, 0usize), |(s, n), x| (s + x, n + 1));
+    if n == 0 { f64::NAN } else { s / n as f64 }
+}
+
+/// The position samples a run's distance and formation metrics use: the state at the start
+/// of every step, and the final state.
+fn samples(run: &RunRecord) -> Vec<Vec<UavState>> {
+    let mut out: Vec<Vec<UavState>> = run.records.chunks(run.n_uavs).map(|c| c.iter().map(|r| r.state).collect()).collect();
+    out.push(run.final_states.clone());
+    out
+}
+
+/// Reduces a run to its summary row.
+pub fn summarize(run: &RunRecord, scenario: &Scenario) -> Summary {
+    let recs: &[StepRecord] = &run.records;
+    let dt = run.control_period_s;
+    let mut times: Vec<f64> = recs.iter().map(|r| r.solve_time_s).collect();
+    times.sort_by(f64::total_cmp);
+    let formation = scenario.formation_offsets();
+    let samples = samples(run);
+    let mut min_obs = f64::INFINITY;
+    let mut min_sep = f64::INFINITY;
+    let (mut fe_sum, mut fe_n) = (0.0, 0usize);
+    for s in &samples {
+        for (i, si) in s.iter().enumerate() {
+            for j in i + 1..s.len() {
+                min_sep = min_sep.min((si.p - s[j].p).norm());
+                if let Some(th) = formation.get(i, j) {
+                    fe_sum += (si.p - s[j].p - th).norm_squared();
+                    fe_n += 1;
+                }
+            }
+        }
+    }
+    for r in recs {
+        for d in &r.obstacle_distances {
+            min_obs = min_obs.min(*d);
+        }
+    }
+    let final_obs = final_obstacle_distance(run, scenario);
+    min_obs = min_obs.min(final_obs);
+    let sum_parts = recs.iter().fold(planners::cost::stage::CostParts::default(), |mut acc, r| {
+        acc.add(&r.parts.scaled(dt));
+        acc
+    });
+    Summary {
+        planner: run.planner.clone(),
+        scenario: run.scenario.clone(),
+        seed: run.seed,
+        reached: run.reached,
+        t_final_s: run.t_final_s,
+        steps: run.steps,
+        avg_trajectory_cost: mean(recs.iter().map(|r| r.trajectory_cost)),
+        accumulated_trajectory_cost: recs.iter().map(|r| r.trajectory_cost * dt).sum::<f64>() / run.n_uavs as f64,
+        avg_step_time_s: mean(times.iter().copied()),
+        median_step_time_s: median(&times),
+        max_step_time_s: times.last().copied().unwrap_or(f64::NAN),
+        p99_step_time_s: percentile(&times, 99.0),
+        min_obstacle_distance: min_obs,
+        min_inter_uav_distance: min_sep,
+        rms_formation_error: if fe_n == 0 { f64::NAN } else { (fe_sum / fe_n as f64).sqrt() },
+        control_effort: recs.iter().map(|r| r.input.norm_squared() * dt).sum(),
+        j_tgt: sum_parts.target,
+        j_form: sum_parts.formation,
+        j_ctrl: sum_parts.control,
+        decision_vars: run.complexity.decision_vars,
+        constraints: run.complexity.constraints,
+        complexity: run.complexity.complexity,
+        solver_failures: recs.iter().filter(|r| r.status.is_failure()).count(),
+        saturated_inputs: recs.iter().filter(|r| r.input_saturated).count(),
+        mean_iterations: mean(recs.iter().map(|r| r.iterations as f64)),
+    }
+}
+
+/// Horizontal distance of the final states to every obstacle at the final time.
+fn final_obstacle_distance(run: &RunRecord, scenario: &Scenario) -> f64 {
+    let snaps = planners::obstacle::snapshots(
+        &scenario.obstacles.iter().map(planners::obstacle::Obstacle::from_spec).collect::<Vec<_>>(),
+        run.t_final_s,
+    );
+    run.final_states
+        .iter()
+        .flat_map(|s| snaps.iter().map(move |o| planners::geometry::horizontal_distance(&s.p, &o.center)))
+        .fold(f64::INFINITY, f64::min)
+}
+
+impl Summary {
+    /// The summary row, in the documented column order.
+    pub fn row(&self) -> Row {
+        let f = |n: &str, x: f64| (n.to_string(), Cell::F64(x));
+        let i = |n: &str, x: usize| (n.to_string(), Cell::I64(x as i64));
+        vec![
+            ("planner".into(), Cell::Str(self.planner.clone())),
+            ("scenario".into(), Cell::Str(self.scenario.clone())),
+            i("seed", self.seed as usize),
+            ("reached".into(), Cell::Bool(self.reached)),
+            f("t_final_s", self.t_final_s),
+            i("steps", self.steps),
+            f("avg_trajectory_cost", self.avg_trajectory_cost),
+            f("accumulated_trajectory_cost", self.accumulated_trajectory_cost),
+            f("avg_step_time_s", self.avg_step_time_s),
+            f("median_step_time_s", self.median_step_time_s),
+            f("max_step_time_s", self.max_step_time_s),
+            f("p99_step_time_s", self.p99_step_time_s),
+            f("min_obstacle_distance", self.min_obstacle_distance),
+            f("min_inter_uav_distance", self.min_inter_uav_distance),
+            f("rms_formation_error", self.rms_formation_error),
+            f("control_effort", self.control_effort),
+            f("j_tgt", self.j_tgt),
+            f("j_form", self.j_form),
+            f("j_ctrl", self.j_ctrl),
+            i("decision_vars", self.decision_vars),
+            i("constraints", self.constraints),
+            f("complexity", self.complexity),
+            i("solver_failures", self.solver_failures),
+            i("saturated_inputs", self.saturated_inputs),
+            f("mean_iterations", self.mean_iterations),
+        ]
+    }
+}
+
+/// The per-step rows of a run (one per UAV and step).
+pub fn step_rows(run: &RunRecord) -> Vec<Row> {
+    run.records
+        .iter()
+        .map(|r| {
+            let f = |n: &str, x: f64| (n.to_string(), Cell::F64(x));
+            let v3 = |n: &str, v: &planners::Vec3| -> [(String, Cell); 3] {
+                [f(&format!("{n}_x"), v.x), f(&format!("{n}_y"), v.y), f(&format!("{n}_z"), v.z)]
+            };
+            let mut row: Row = vec![
+                ("planner".into(), Cell::Str(run.planner.clone())),
+                ("step".into(), Cell::I64(r.step as i64)),
+                f("time_s", r.time_s),
+                ("uav".into(), Cell::I64(r.uav as i64 + 1)),
+            ];
+            row.extend(v3("p", &r.state.p));
+            row.extend(v3("v", &r.state.v));
+            row.extend(v3("a", &r.input));
+            row.extend([
+                ("input_saturated".into(), Cell::Bool(r.input_saturated)),
+                f("phi_c_rad", r.phi_c),
+                f("theta_c_rad", r.theta_c),
+                f("solve_time_s", r.solve_time_s),
+                ("iterations".into(), Cell::I64(r.iterations as i64)),
+                ("status".into(), Cell::Str(r.status.as_str().into())),
+                f("objective", r.objective),
+                f("trajectory_cost", r.trajectory_cost),
+                f("j_tgt", r.parts.target),
+                f("j_form", r.parts.formation),
+                f("j_ctrl", r.parts.control),
+                f("min_obstacle_distance", r.obstacle_distances.iter().copied().fold(f64::INFINITY, f64::min)),
+                f("min_neighbour_distance", r.neighbour_distances.iter().copied().fold(f64::INFINITY, f64::min)),
+                ("obstacle_distances".into(), Cell::F64List(r.obstacle_distances.clone())),
+                ("neighbour_distances".into(), Cell::F64List(r.neighbour_distances.clone())),
+                ("pred_x".into(), Cell::F64List(r.prediction.iter().map(|p| p.x).collect())),
+                ("pred_y".into(), Cell::F64List(r.prediction.iter().map(|p| p.y).collect())),
+                ("pred_z".into(), Cell::F64List(r.prediction.iter().map(|p| p.z).collect())),
+            ]);
+            row
+        })
+        .collect()
+}

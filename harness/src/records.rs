@@ -1,0 +1,54 @@
+//! What the runner records at every step for every UAV, and for the run as a whole.
+
+use planners::cost::stage::CostParts;
+use planners::{Complexity, SolveStatus, UavState, Vec3};
+
+/// One UAV at one control step.
+#[derive(Debug, Clone, PartialEq)]
+pub struct StepRecord {
+    pub step: usize,
+    pub time_s: f64,
+    pub uav: usize,
+    /// State at the start of the step.
+    pub state: UavState,
+    /// Input applied over the step (after the actuator box).
+    pub input: Vec3,
+    /// Whether the planner's input had to be saturated or replaced (non-finite).
+    pub input_saturated: bool,
+    /// Reference roll φ_c and pitch θ_c of eq. (2)–(3), rad.
+    pub phi_c: f64,
+    pub theta_c: f64,
+    pub solve_time_s: f64,
+    pub iterations: u32,
+    pub status: SolveStatus,
+    /// The planner's own objective (penalized for the NMPC planners), NaN if none.
+    pub objective: f64,
+    /// J_i(t) = h·Σ_q L(τ_q) of the plan made at this step, against the broadcasts the UAV saw.
+    pub trajectory_cost: f64,
+    /// The unweighted parts of J_i(t).
+    pub parts: CostParts,
+    /// Horizontal distance to every obstacle's axis, in obstacle order.
+    pub obstacle_distances: Vec<f64>,
+    /// 3-D distance to every other UAV, in UAV order, self omitted.
+    pub neighbour_distances: Vec<f64>,
+    /// Predicted positions at the N + 1 nodes of the plan.
+    pub prediction: Vec<Vec3>,
+}
+
+/// Everything one closed-loop run produced.
+#[derive(Debug, Clone)]
+pub struct RunRecord {
+    /// The `planner` column: the experiment entry's label.
+    pub planner: String,
+    pub scenario: String,
+    pub seed: u64,
+    pub n_uavs: usize,
+    pub control_period_s: f64,
+    pub reached: bool,
+    pub t_final_s: f64,
+    pub steps: usize,
+    pub records: Vec<StepRecord>,
+    /// States after the last step.
+    pub final_states: Vec<UavState>,
+    pub complexity: Complexity,
+}
