@@ -5,7 +5,7 @@ use crate::execute::{execute, ExecuteOptions};
 use crate::experiment::Experiment;
 use clap::{Parser, Subcommand};
 use planners::nlp::{objective::Workspace, solve_instance, Instance};
-use planners::solver::{ProjectedNewton, Settings};
+use planners::solver::{Native, Settings};
 use std::io::IsTerminal;
 use std::path::PathBuf;
 
@@ -95,9 +95,9 @@ fn dispatch(cmd: Command) -> Result<()> {
         Command::Solve { instance } => {
             let inst = Instance::load(&instance)?;
             let mut ws = Workspace::for_instance(&inst);
-            let mut solver = ProjectedNewton::new(inst.params.dim(), Settings::default());
+            let mut backend = Native::new(inst.params.dim(), Settings::default());
             let t0 = std::time::Instant::now();
-            let sol = solve_instance(&inst, &mut ws, &mut solver);
+            let sol = solve_instance(&inst, &mut ws, &mut backend);
             let solve_time_s = t0.elapsed().as_secs_f64();
             let m = inst.params.horizon.segments;
             let out = serde_json::json!({

@@ -13,7 +13,7 @@ use crate::nlp::{solve_instance, Instance, NeighbourPrediction, NlpParams, Works
 use crate::planner::{Complexity, Observation, Planner, SolveStatus, UavPlan, UavState};
 use crate::registry::{parse_params, PlannerEntry};
 use crate::scenario::{FormationOffsets, Scenario};
-use crate::solver::projected_newton::{Outcome, ProjectedNewton, Settings};
+use crate::solver::{Backend, Native, Outcome, Settings};
 use serde::{Deserialize, Serialize};
 use std::time::Instant;
 
@@ -46,11 +46,10 @@ pub struct DnmpcParams {
 }
 
 /// One UAV's solver state, reused across steps.
-#[derive(Debug, Clone)]
 struct Agent {
     target: UavState,
     workspace: Workspace,
-    solver: ProjectedNewton,
+    backend: Box<dyn Backend>,
     /// Last solution (σ, ω), the source of the shifted warm start.
     last: Option<Vec<f64>>,
 }
@@ -74,7 +73,7 @@ impl Dnmpc {
             .map(|u| Agent {
                 target: UavState { p: u.target_position, v: u.target_velocity },
                 workspace: Workspace::new(nlp.horizon.stages, nlp.horizon.segments, nlp.h()),
-                solver: ProjectedNewton::new(nlp.dim(), params.solver),
+                backend: Box::new(Native::new(nlp.dim(), params.solver)),
                 last: None,
             })
             .collect();
@@ -130,7 +129,7 @@ impl Planner for Dnmpc {
             let inst = self.instance(i, obs, &plans);
             let agent = &mut self.agents[i];
             let start = Instant::now();
-            let sol = solve_instance(&inst, &mut agent.workspace, &mut agent.solver);
+            let sol = solve_instance(&inst, &mut agent.workspace, agent.backend.as_mut());
             let solve_time_s = start.elapsed().as_secs_f64();
             let status = match sol.report.outcome {
                 Outcome::Converged => SolveStatus::Converged,

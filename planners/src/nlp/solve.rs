@@ -1,27 +1,25 @@
-//! Solving one UAV's NLP with the native projected Newton method.
+//! Solving one UAV's NLP through a [`Backend`].
 //!
-//! The solver works in y = (σ, s) with s = ln ω: the objective's dependence on ω spans
-//! ω^(−1.5) ≈ 1e9 to 1 over ω ∈ [1e-6, 1], and in s it is smooth and well scaled, so the
-//! stiff lower end of ω no longer stalls the Newton iteration. The objective, its gradient and
-//! its curvature are those of [`super::objective`], mapped by the chain rule
-//! (∂/∂s = ω ∂/∂ω, ∂²/∂s² = ω² ∂²/∂ω² + ω ∂/∂ω).
+//! [`UavNlp`] is the NLP of eq. (23) in its natural variables x = (σ, ω) as a
+//! [`BoxProblem`]: the box bounds of σ and ω, the objective of [`super::objective`] with its
+//! gradient and curvature model, and ω marked log-scaled (the native backend searches in ln ω;
+//! Ipopt sees ω itself).
 
 use super::instance::Instance;
 use super::objective::{evaluate, predict, Workspace};
 use crate::cost::stage::{horizon_parts, CostParts};
 use crate::cost::Need;
-use crate::solver::projected_newton::{BoxProblem, Outcome, ProjectedNewton, Report};
+use crate::solver::{Backend, BoxProblem, Outcome, Report};
 use crate::trajectory::Trajectory;
 use nalgebra::DMatrix;
 
-/// The NLP in (σ, ln ω).
-struct LogOmega<'a> {
-    inst: &'a Instance,
-    ws: &'a mut Workspace,
-    x: Vec<f64>,
+/// One UAV's NLP as a box-constrained problem.
+pub struct UavNlp<'a> {
+    pub inst: &'a Instance,
+    pub ws: &'a mut Workspace,
 }
 
-impl BoxProblem for LogOmega<'_> {
+impl BoxProblem for UavNlp<'_> {
     fn dim(&self) -> usize {
         self.ws.dim()
     }
@@ -35,29 +33,23 @@ impl BoxProblem for LogOmega<'_> {
                 upper[3 * k + ax] = b.a_max[ax];
             }
         }
-        lower[3 * m] = self.inst.params.penalty.omega_min.ln();
-        upper[3 * m] = self.inst.params.penalty.omega_max.ln();
+        lower[3 * m] = self.inst.params.penalty.omega_min;
+        upper[3 * m] = self.inst.params.penalty.omega_max;
     }
 
-    fn eval(&mut self, y: &[f64], need: Need, grad: &mut [f64], hess: &mut DMatrix<f64>) -> f64 {
-        let iw = y.len() - 1;
-        self.x[..iw].copy_from_slice(&y[..iw]);
-        let omega = y[iw].exp();
-        self.x[iw] = omega;
-        let f = evaluate(self.inst, &self.x, need, self.ws);
+    fn eval(&mut self, x: &[f64], need: Need, grad: &mut [f64], hess: &mut DMatrix<f64>) -> f64 {
+        let f = evaluate(self.inst, x, need, self.ws);
         if need >= Need::Gradient {
             grad.copy_from_slice(self.ws.grad.as_slice());
-            grad[iw] = omega * self.ws.grad[iw];
         }
         if need >= Need::Hessian {
             hess.copy_from(&self.ws.hess);
-            for k in 0..iw {
-                hess[(k, iw)] *= omega;
-                hess[(iw, k)] *= omega;
-            }
-            hess[(iw, iw)] = omega * omega * self.ws.hess[(iw, iw)] + omega * self.ws.grad[iw];
         }
         f
+    }
+
+    fn log_scaled(&self, i: usize) -> bool {
+        i == 3 * self.inst.params.horizon.segments
     }
 }
 
@@ -90,19 +82,11 @@ pub fn cold_start(inst: &Instance) -> Vec<f64> {
     x
 }
 
-/// Solves `inst` from its warm start (or [`cold_start`]). `ws` and `solver` must fit the
-/// instance's sizes; they are reused across calls so a solve allocates only its result.
-pub fn solve_instance(inst: &Instance, ws: &mut Workspace, solver: &mut ProjectedNewton) -> Solution {
-    let x0 = inst.warm_start.clone().unwrap_or_else(|| cold_start(inst));
-    let iw = x0.len() - 1;
-    let mut y = x0.clone();
-    y[iw] = x0[iw].clamp(inst.params.penalty.omega_min, inst.params.penalty.omega_max).ln();
-    let report = {
-        let mut prob = LogOmega { inst, ws, x: x0 };
-        solver.solve(&mut prob, &mut y)
-    };
-    let mut x = y;
-    x[iw] = x[iw].exp();
+/// Solves `inst` from its warm start (or [`cold_start`]) with `backend`. `ws` must fit the
+/// instance's sizes; it is reused across calls.
+pub fn solve_instance(inst: &Instance, ws: &mut Workspace, backend: &mut dyn Backend) -> Solution {
+    let mut x = inst.warm_start.clone().unwrap_or_else(|| cold_start(inst));
+    let report = backend.solve(&mut UavNlp { inst, ws }, &mut x);
     finish(inst, x, report, ws)
 }
 

@@ -21,6 +21,11 @@ pub trait BoxProblem {
     /// Value at y; with `need` ≥ Gradient fills `grad`, with Hessian also `hess` (a symmetric
     /// curvature model; it need not be positive definite).
     fn eval(&mut self, y: &[f64], need: Need, grad: &mut [f64], hess: &mut DMatrix<f64>) -> f64;
+    /// Whether variable `i` is best searched in ln-coordinates (a positive variable spanning
+    /// decades, like the penalty variable ω); backends may ignore it.
+    fn log_scaled(&self, _i: usize) -> bool {
+        false
+    }
 }
 
 /// Stopping rules and limits.
@@ -98,7 +103,7 @@ impl ProjectedNewton {
     }
 
     /// Minimises `prob` from `y` (projected into the box first); `y` holds the result.
-    pub fn solve(&mut self, prob: &mut impl BoxProblem, y: &mut [f64]) -> Report {
+    pub fn solve(&mut self, prob: &mut (impl BoxProblem + ?Sized), y: &mut [f64]) -> Report {
         let n = self.dim();
         assert_eq!(prob.dim(), n, "solver built for another dimension");
         prob.bounds(&mut self.lower, &mut self.upper);
@@ -215,7 +220,7 @@ impl ProjectedNewton {
     }
 
     /// Backtracking along y(t) = P(y + t·d); on success `trial` holds the point.
-    fn arc_search(&mut self, prob: &mut impl BoxProblem, y: &[f64], f: f64) -> (Option<f64>, u32) {
+    fn arc_search(&mut self, prob: &mut (impl BoxProblem + ?Sized), y: &[f64], f: f64) -> (Option<f64>, u32) {
         let n = self.dim();
         let mut t = 1.0;
         let mut evals = 0;
