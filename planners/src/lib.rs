@@ -15,6 +15,7 @@ pub mod cost;
 pub mod dnmpc;
 pub mod dynamics;
 pub mod error;
+pub mod exact_len;
 pub mod geometry;
 pub mod nlp;
 pub mod obstacle;

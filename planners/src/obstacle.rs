@@ -14,8 +14,9 @@ pub struct Obstacle {
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct ObstacleSnapshot {
+    #[serde(deserialize_with = "crate::exact_len::xy")]
     pub center: [f64; 2],
-    #[serde(default)]
+    #[serde(default, deserialize_with = "crate::exact_len::xy")]
     pub velocity: [f64; 2],
     pub radius: f64,
 }

@@ -17,7 +17,9 @@ use serde::{Deserialize, Serialize};
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct UavState {
+    #[serde(deserialize_with = "crate::exact_len::vec3")]
     pub p: Vec3,
+    #[serde(deserialize_with = "crate::exact_len::vec3")]
     pub v: Vec3,
 }
 

@@ -15,8 +15,9 @@ use std::path::Path;
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct NeighbourPrediction {
+    #[serde(deserialize_with = "crate::exact_len::vec3_list")]
     pub positions: Vec<Vec3>,
-    #[serde(default)]
+    #[serde(default, deserialize_with = "crate::exact_len::opt_vec3")]
     pub theta: Option<Vec3>,
 }
 

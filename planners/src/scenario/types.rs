@@ -61,9 +61,13 @@ pub struct Termination {
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Bounds {
+    #[serde(deserialize_with = "crate::exact_len::vec3")]
     pub v_min: Vec3,
+    #[serde(deserialize_with = "crate::exact_len::vec3")]
     pub v_max: Vec3,
+    #[serde(deserialize_with = "crate::exact_len::vec3")]
     pub a_min: Vec3,
+    #[serde(deserialize_with = "crate::exact_len::vec3")]
     pub a_max: Vec3,
 }
 
@@ -148,6 +152,7 @@ pub struct Formation {
 pub struct Offset {
     pub i: usize,
     pub j: usize,
+    #[serde(deserialize_with = "crate::exact_len::vec3")]
     pub theta: Vec3,
 }
 
@@ -155,9 +160,13 @@ pub struct Offset {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct UavSpec {
+    #[serde(deserialize_with = "crate::exact_len::vec3")]
     pub position: Vec3,
+    #[serde(deserialize_with = "crate::exact_len::vec3")]
     pub velocity: Vec3,
+    #[serde(deserialize_with = "crate::exact_len::vec3")]
     pub target_position: Vec3,
+    #[serde(deserialize_with = "crate::exact_len::vec3")]
     pub target_velocity: Vec3,
 }
 
@@ -166,6 +175,7 @@ pub struct UavSpec {
 #[serde(deny_unknown_fields)]
 pub struct ObstacleSpec {
     /// Axis position (x, y) at t = 0, m.
+    #[serde(deserialize_with = "crate::exact_len::xy")]
     pub center: [f64; 2],
     /// Safety radius ξ_l^r, m: the horizontal distance a UAV must keep from the axis.
     pub radius: f64,
@@ -179,7 +189,11 @@ pub struct ObstacleSpec {
 pub enum Motion {
     /// Back and forth along the segment from `center` to `to`, at constant `speed_m_s`,
     /// turning around instantly at both ends.
-    BackAndForth { to: [f64; 2], speed_m_s: f64 },
+    BackAndForth {
+        #[serde(deserialize_with = "crate::exact_len::xy")]
+        to: [f64; 2],
+        speed_m_s: f64,
+    },
 }
 
 /// Additive acceleration disturbance on the plant (paper Fig. 10).

@@ -79,6 +79,13 @@ pub fn horizon(h: &Horizon) -> Check {
             format!("N = {} is not divisible by M = {}", h.stages, h.segments),
         ));
     }
+    // Sizes beyond these are certainly typos and would exhaust memory (workspaces are N × M).
+    if h.stages > 10_000 {
+        return Err(FieldError::new("horizon.stages", format!("expected N <= 10000, got {}", h.stages)));
+    }
+    if h.segments > 1_000 {
+        return Err(FieldError::new("horizon.segments", format!("expected M <= 1000, got {}", h.segments)));
+    }
     positive("horizon.control_period_s", h.control_period_s)?;
     if h.control_period_s > h.horizon_s {
         return Err(FieldError::new(
@@ -135,6 +142,13 @@ pub fn scenario(s: &Scenario) -> Check {
     horizon(&s.horizon)?;
     positive("termination.tolerance_m", s.termination.tolerance_m)?;
     positive("termination.time_cap_s", s.termination.time_cap_s)?;
+    let steps = s.termination.time_cap_s / s.horizon.control_period_s;
+    if steps > 1e7 {
+        return Err(FieldError::new(
+            "termination.time_cap_s",
+            format!("the cap allows {steps:.3e} control steps of Δ = {} s, expected at most 1e7", s.horizon.control_period_s),
+        ));
+    }
     bounds(&s.bounds)?;
     weights(&s.weights)?;
     penalty(&s.penalty)?;
