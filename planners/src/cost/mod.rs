@@ -60,10 +60,15 @@ impl Default for StageModel {
 }
 
 impl StageModel {
-    pub fn clear(&mut self) {
+    /// Resets what an evaluation with `need` will accumulate.
+    pub fn clear(&mut self, need: Need) {
         self.value = 0.0;
-        self.grad.fill(0.0);
-        self.hess.fill(0.0);
+        if need >= Need::Gradient {
+            self.grad.fill(0.0);
+        }
+        if need >= Need::Hessian {
+            self.hess.fill(0.0);
+        }
     }
 
     /// Adds `c` times the gradient block `g` at offset `at`.

@@ -34,11 +34,13 @@ pub fn repulsion(u: f64, op: &ObstaclePenalty) -> (f64, f64, f64) {
 pub fn add(c: &[f64; 2], cv: &[f64; 2], r: f64, op: &ObstaclePenalty, z: &StageVars, need: Need, m: &mut StageModel) {
     let dx = z.p.x - c[0];
     let dy = z.p.y - c[1];
-    let d = dx.hypot(dy);
-    let u = r - d;
-    if u <= 0.0 {
+    let d2 = dx * dx + dy * dy;
+    // Outside the safety radius (the common case) the term is identically zero.
+    if d2 >= r * r {
         return;
     }
+    let d = d2.sqrt();
+    let u = r - d;
     let n = if d > 1e-12 { Vec3::new(dx / d, dy / d, 0.0) } else { Vec3::new(1.0, 0.0, 0.0) };
     let vrel = Vec3::new(z.v.x - cv[0], z.v.y - cv[1], 0.0);
     let approach = -vrel.dot(&n);

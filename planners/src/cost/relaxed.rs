@@ -22,6 +22,11 @@ pub struct Relaxed {
 /// Evaluates E(g, ω) with its derivatives; all zero where the relaxed constraint holds.
 #[inline]
 pub fn relaxed(g: f64, omega: f64, p: &Penalty) -> Relaxed {
+    // The relaxation ω^γ·W is positive: a satisfied constraint (g ≤ 0) is inactive whatever
+    // ω is, and most are, so skip the powers.
+    if g <= 0.0 {
+        return Relaxed::default();
+    }
     let (a, c, w) = (p.alpha, p.gamma, p.w);
     let relax = w * omega.powf(c);
     let r = g - relax;

@@ -23,7 +23,6 @@ pub struct Workspace {
     /// S_p[q][k] and S_v[q][k], row-major N × M.
     sp: Vec<f64>,
     sv: Vec<f64>,
-    stage: StageModel,
     /// Gradient of the last evaluation with `Need::Gradient` or more.
     pub grad: DVector<f64>,
     /// Curvature model of the last evaluation with `Need::Hessian`.
@@ -52,7 +51,6 @@ impl Workspace {
             seg,
             sp,
             sv,
-            stage: StageModel::default(),
             grad: DVector::zeros(n),
             hess: DMatrix::zeros(n, n),
             evaluations: 0,
@@ -118,18 +116,17 @@ pub fn evaluate(inst: &Instance, x: &[f64], need: Need, ws: &mut Workspace) -> f
     let mut p = inst.state.p;
     let mut v = inst.state.v;
     let mut total = 0.0;
+    let mut stage = StageModel::default();
     for q in 0..n {
         let k = ws.seg[q];
         let a = sigma(x, k);
         let z = StageVars { p, v, a, omega };
-        let mut stage = std::mem::take(&mut ws.stage);
-        stage.clear();
+        stage.clear(need);
         add_stage_terms(inst, q, &z, need, &mut stage);
         total += h * stage.value;
         if need >= Need::Gradient {
             map_stage(ws, &stage, q, k, need);
         }
-        ws.stage = stage;
         (p, v) = euler_step(&p, &v, &a, h);
     }
     let pen = &inst.params.penalty;

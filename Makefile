@@ -1,0 +1,36 @@
+# swarmbench — the two commands of the README:
+#   make reproduce   install what is missing, build in release, run every experiment, write results/
+#   make test        the same set-up, then the whole test suite (same release profile: one build)
+
+CARGO ?= cargo
+RELEASE := --release --locked
+BIN := $(or $(CARGO_TARGET_DIR),target)/release/swarmbench
+# Debian packages the build and the runs need (installed only when missing):
+#   coinor-libipopt1v5  Ipopt 3.11 runtime, for the thin binding of its C interface
+APT_PACKAGES := coinor-libipopt1v5
+SUDO := $(shell [ "$$(id -u)" -eq 0 ] || echo sudo)
+EXPERIMENTS := $(sort $(wildcard experiments/*.toml))
+
+.PHONY: reproduce test deps build bench clean-results
+
+deps:
+	@command -v $(CARGO) >/dev/null || { echo "cargo not found: install Rust (https://rustup.rs)"; exit 1; }
+	@missing=""; for p in $(APT_PACKAGES); do dpkg -s $$p >/dev/null 2>&1 || missing="$$missing $$p"; done; \
+	if [ -n "$$missing" ]; then \
+	  echo "installing:$$missing"; \
+	  $(SUDO) apt-get update -q && $(SUDO) env DEBIAN_FRONTEND=noninteractive apt-get install -y -q $$missing; \
+	fi
+
+build: deps
+	$(CARGO) build $(RELEASE)
+
+reproduce: build
+	@set -e; start=$$(date +%s); \
+	for e in $(EXPERIMENTS); do echo "== $$e"; $(BIN) run $$e --out results; done; \
+	echo "make reproduce: $$(( $$(date +%s) - start )) s of experiments"
+
+test: deps
+	$(CARGO) test $(RELEASE) --workspace
+
+bench: deps
+	$(CARGO) bench --locked -p harness --bench dnmpc_step
