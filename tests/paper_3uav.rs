@@ -12,7 +12,7 @@ const EXPERIMENT: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/experiments/paper
 fn dnmpc_flies_the_paper_scenario_within_every_bound() {
     let exp = Experiment::load(Path::new(EXPERIMENT)).unwrap();
     let out = tempfile::tempdir().unwrap();
-    let summaries = execute(&exp, &ExecuteOptions { out: out.path().into(), dump_instances: None, progress: false }).unwrap();
+    let harness::execute::Outcome::Ran(summaries) = execute(&exp, &ExecuteOptions { out: out.path().into(), ..Default::default() }).unwrap() else { panic!("fresh folder") };
     let s = &summaries[0];
     assert!(s.reached, "targets not reached by t = {}", s.t_final_s);
     assert!(s.min_obstacle_distance >= 0.46, "min obstacle distance {}", s.min_obstacle_distance);
@@ -101,7 +101,7 @@ fn dump_instances_round_trip_through_solve() {
     std::fs::write(dir.path().join("e.toml"), "name = \"short\"\nscenario = \"s.toml\"\n[[planner]]\nkind = \"dnmpc\"\n").unwrap();
     let out = swarmbench(&["run", dir.path().join("e.toml").to_str().unwrap(), "--out", dir.path().to_str().unwrap(), "--dump-instances", "5"]);
     assert_eq!(out.status.code(), Some(0), "{}", String::from_utf8_lossy(&out.stderr));
-    let inst_dir = dir.path().join("short/instances/dnmpc");
+    let inst_dir = dir.path().join("short/instances/dnmpc_0");
     let mut files: Vec<_> = std::fs::read_dir(&inst_dir).unwrap().map(|e| e.unwrap().path()).collect();
     files.sort();
     // 10 steps, every 5th: steps 0 and 5, three UAVs each.

@@ -1,7 +1,7 @@
 //! The `swarmbench` command line. Exit codes: 0 ok, 1 run error, 2 bad input.
 
 use crate::error::{Error, Result};
-use crate::execute::{execute, ExecuteOptions};
+use crate::execute::{execute, ExecuteOptions, Outcome};
 use crate::experiment::Experiment;
 use clap::{Parser, Subcommand};
 use planners::nlp::{objective::Workspace, solve_instance, Instance};
@@ -26,6 +26,9 @@ enum Command {
         /// Write every K-th step's per-UAV NLP instances (JSON) into OUT/<name>/instances/.
         #[arg(long, value_name = "K")]
         dump_instances: Option<usize>,
+        /// Rerun even if the results folder is up to date.
+        #[arg(long)]
+        force: bool,
     },
     /// List the registered planners and the experiment files.
     List {
@@ -59,10 +62,16 @@ pub fn main() -> i32 {
 
 fn dispatch(cmd: Command) -> Result<()> {
     match cmd {
-        Command::Run { experiment, out, dump_instances } => {
+        Command::Run { experiment, out, dump_instances, force } => {
             let exp = Experiment::load(&experiment)?;
-            let opts = ExecuteOptions { out, dump_instances, progress: std::io::stderr().is_terminal() };
-            let summaries = execute(&exp, &opts)?;
+            let opts = ExecuteOptions { out, dump_instances, progress: std::io::stderr().is_terminal(), force };
+            let summaries = match execute(&exp, &opts)? {
+                Outcome::Ran(s) => s,
+                Outcome::UpToDate => {
+                    println!("{}: up to date in {} (use --force to rerun)", exp.name, opts.out.join(&exp.name).display());
+                    return Ok(());
+                }
+            };
             for s in &summaries {
                 println!(
                     "{}: reached={} t_final={:.2}s avg_trajectory_cost={:.4} median_step={:.1}µs min_obstacle={:.3} min_inter_uav={:.3}",

@@ -1,14 +1,22 @@
-//! Running a whole experiment: every planner entry in closed loop, then the results folder.
+//! Running a whole experiment: every run (planner × sweep value × seed) in closed loop, in
+//! parallel across cores unless the experiment asks otherwise, then the results folder.
+//!
+//! An experiment whose results folder already holds a manifest with the same fingerprint
+//! (experiment and scenario file hashes, swarmbench version, git revision) is skipped unless
+//! `force` is set, so an interrupted `make reproduce` resumes where it stopped.
 
 use crate::error::{Error, Result};
-use crate::experiment::Experiment;
+use crate::experiment::{Experiment, RunSpec};
 use crate::manifest::{self, Manifest, RunInfo};
 use crate::metrics::Summary;
 use crate::output::write_results;
+use crate::records::RunRecord;
 use crate::runner::{run, RunOptions};
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use planners::registry;
+use rayon::prelude::*;
 use std::path::{Path, PathBuf};
+use std::sync::Mutex;
 use std::time::{Duration, Instant};
 
 /// Options of `swarmbench run`.
@@ -18,65 +26,108 @@ pub struct ExecuteOptions {
     pub out: PathBuf,
     /// Dump every K-th step's NLP instances.
     pub dump_instances: Option<usize>,
-    /// Show a progress bar on a terminal once the run has taken a second.
+    /// Show a progress bar on a terminal once the experiment has taken a second.
     pub progress: bool,
+    /// Rerun even if up-to-date results exist.
+    pub force: bool,
 }
 
-/// A progress bar that stays hidden for the first second.
+/// What `execute` did.
+#[derive(Debug, Clone)]
+pub enum Outcome {
+    Ran(Vec<Summary>),
+    /// Results with the same fingerprint were already there.
+    UpToDate,
+}
+
+/// A progress bar over runs that stays hidden for the first second.
 struct Progress {
     bar: ProgressBar,
     start: Instant,
-    shown: bool,
     enabled: bool,
 }
 
 impl Progress {
     fn new(len: u64, enabled: bool) -> Self {
         let bar = ProgressBar::with_draw_target(Some(len), ProgressDrawTarget::hidden());
-        bar.set_style(ProgressStyle::with_template("{msg:>12} [{bar:40}] {percent:>3}% simulated, {elapsed} elapsed").unwrap().progress_chars("=> "));
-        Self { bar, start: Instant::now(), shown: false, enabled }
+        bar.set_style(ProgressStyle::with_template("{prefix} [{bar:40}] {pos}/{len} runs, {elapsed} elapsed, {msg}").expect("template").progress_chars("=> "));
+        Self { bar, start: Instant::now(), enabled }
     }
 
-    fn set(&mut self, pos: u64) {
-        if self.enabled && !self.shown && self.start.elapsed() > Duration::from_secs(1) {
+    fn tick(&self, msg: &str) {
+        if self.enabled && self.bar.is_hidden() && self.start.elapsed() > Duration::from_secs(1) {
             self.bar.set_draw_target(ProgressDrawTarget::stderr());
-            self.shown = true;
         }
-        self.bar.set_position(pos);
+        self.bar.set_message(msg.to_string());
     }
 }
 
-/// Runs every planner of `exp` and writes `out/<name>/`. Returns the summaries.
-pub fn execute(exp: &Experiment, opts: &ExecuteOptions) -> Result<Vec<Summary>> {
+/// The fingerprint that decides whether existing results are up to date.
+pub fn fingerprint(exp: &Experiment) -> String {
+    let (rev, dirty) = manifest::git_revision();
+    crate::experiment::sha256_hex(
+        format!("{}|{}|{}|{}|{}", exp.experiment_sha256, exp.scenario_sha256, env!("CARGO_PKG_VERSION"), rev, dirty).as_bytes(),
+    )
+}
+
+fn up_to_date(dir: &Path, fp: &str) -> bool {
+    let Ok(text) = std::fs::read_to_string(dir.join("manifest.json")) else { return false };
+    let Ok(m) = serde_json::from_str::<serde_json::Value>(&text) else { return false };
+    m["fingerprint"].as_str() == Some(fp) && ["summary.csv", "summary.parquet", "steps.parquet"].iter().all(|f| dir.join(f).exists())
+}
+
+/// One run from its spec.
+fn run_one(spec: &RunSpec, dump: Option<(usize, PathBuf)>) -> Result<(RunRecord, f64)> {
+    let entry = registry::find(&spec.kind).ok_or_else(|| Error::Run(format!("unknown planner {}", spec.kind)))?;
+    let mut planner = (entry.build)(&spec.scenario, &spec.params).map_err(|e| Error::Run(format!("{}: {}", spec.label, e)))?;
+    let opts = RunOptions { seed: spec.seed, comm: spec.comm, dump_instances: dump };
+    let t0 = Instant::now();
+    let mut record = run(&spec.scenario, planner.as_mut(), &spec.label, &opts, &mut |_| {})?;
+    record.sweep = spec.sweep.clone();
+    Ok((record, t0.elapsed().as_secs_f64()))
+}
+
+/// Runs every run of `exp` and writes `out/<name>/`.
+pub fn execute(exp: &Experiment, opts: &ExecuteOptions) -> Result<Outcome> {
     let started = Instant::now();
     let dir = opts.out.join(&exp.name);
-    let cap_ms = (exp.scenario.termination.time_cap_s * 1000.0) as u64;
-    let mut progress = Progress::new(cap_ms * exp.planners.len() as u64, opts.progress);
-    let mut runs = Vec::new();
-    let mut infos = Vec::new();
-    for (k, spec) in exp.planners.iter().enumerate() {
-        let entry = registry::find(&spec.kind).ok_or_else(|| Error::Run(format!("unknown planner {}", spec.kind)))?;
-        let mut planner = (entry.build)(&exp.scenario, &spec.params)
-            .map_err(|e| Error::Run(format!("{}: planner[{k}].params.{}: {}", exp.file.display(), e.field, e.reason)))?;
-        let run_opts = RunOptions {
-            seed: exp.seed,
-            dump_instances: opts.dump_instances.map(|kk| (kk.max(1), dir.join("instances").join(spec.label()))),
-        };
-        progress.bar.set_message(spec.label().to_string());
-        let t0 = Instant::now();
-        let base = k as u64 * cap_ms;
-        let record = run(&exp.scenario, planner.as_mut(), spec.label(), &run_opts, &mut |t| progress.set(base + (t * 1000.0) as u64))?;
-        infos.push(RunInfo { planner: spec.label().into(), kind: spec.kind.clone(), steps: record.steps, wall_time_s: t0.elapsed().as_secs_f64() });
+    let fp = fingerprint(exp);
+    if !opts.force && opts.dump_instances.is_none() && up_to_date(&dir, &fp) {
+        return Ok(Outcome::UpToDate);
+    }
+    let progress = Progress::new(exp.runs.len() as u64, opts.progress);
+    progress.bar.set_prefix(exp.name.clone());
+    let dump = |k: usize, spec: &RunSpec| opts.dump_instances.map(|kk| (kk.max(1), dir.join("instances").join(format!("{}_{k}", spec.label))));
+    let done = Mutex::new(());
+    let body = |(k, spec): (usize, &RunSpec)| -> Result<(RunRecord, f64)> {
+        let r = run_one(spec, dump(k, spec));
+        let _g = done.lock();
+        progress.bar.inc(1);
+        progress.tick(&spec.label);
+        r
+    };
+    let results: Vec<Result<(RunRecord, f64)>> = if exp.parallel {
+        exp.runs.par_iter().enumerate().map(body).collect()
+    } else {
+        exp.runs.iter().enumerate().map(body).collect()
+    };
+    progress.bar.finish_and_clear();
+    let mut runs = Vec::with_capacity(results.len());
+    let mut infos = Vec::with_capacity(results.len());
+    for (spec, r) in exp.runs.iter().zip(results) {
+        let (record, wall) = r?;
+        infos.push(RunInfo { planner: spec.label.clone(), kind: spec.kind.clone(), seed: spec.seed, steps: record.steps, wall_time_s: wall });
         runs.push(record);
     }
-    progress.bar.finish_and_clear();
     let (git_revision, git_dirty) = manifest::git_revision();
     let manifest = Manifest {
         experiment: exp.name.clone(),
+        fingerprint: fp,
         experiment_file: display(&exp.file),
         experiment_sha256: exp.experiment_sha256.clone(),
         scenario_file: display(&exp.scenario_file),
         scenario_sha256: exp.scenario_sha256.clone(),
+        sweep_parameter: exp.sweep.as_ref().map(|s| s.parameter.clone()),
         command: std::env::args().collect(),
         swarmbench_version: env!("CARGO_PKG_VERSION").into(),
         git_revision,
@@ -86,9 +137,11 @@ pub fn execute(exp: &Experiment, opts: &ExecuteOptions) -> Result<Vec<Summary>> 
         machine: manifest::machine(),
         date_utc: manifest::now_utc(),
         wall_time_s: started.elapsed().as_secs_f64(),
+        parallel_runs: exp.parallel,
         runs: infos,
     };
-    write_results(&dir, &exp.name, &exp.description, &exp.scenario, &runs, &manifest)
+    let scenarios: Vec<_> = exp.runs.iter().map(|r| r.scenario.clone()).collect();
+    write_results(&dir, &exp.name, &exp.description, &scenarios, &runs, &manifest).map(Outcome::Ran)
 }
 
 fn display(p: &Path) -> String {

@@ -1,10 +1,19 @@
-//! Experiment files (TOML): a scenario and the planners to run on it.
+//! Experiment files (TOML): a scenario, the planners to run on it, and an optional sweep.
 //!
 //! ```toml
-//! name = "paper_3uav"                     # output folder and `experiment` name
+//! name = "sweep_m"                        # output folder, `experiment` name
 //! description = "…"
 //! scenario = "scenarios/paper_3uav.toml"  # relative to this file
-//! seed = 0                                # seeds disturbances (optional)
+//! seed = 0                                # or seeds = [0, 1, 2]: one run per seed
+//! parallel = true                         # runs in parallel across cores (false for timing)
+//!
+//! [comm]                                  # communication model (default: ideal)
+//! delay_s = 0.0
+//! loss_probability = 0.0
+//!
+//! [sweep]                                 # one run per value (× seeds × planners)
+//! parameter = "scenario.horizon.segments" # scenario.<path>, planner.<path> or comm.<field>
+//! values = [1, 2, 4, 5, 10, 20]
 //!
 //! [[planner]]
 //! kind = "dnmpc"                          # a name from `swarmbench list`
@@ -13,6 +22,8 @@
 //! update = "jacobi"
 //! ```
 
+use crate::comm::CommSpec;
+use crate::tables::Cell;
 use planners::error::{from_toml, read_file};
 use planners::{registry, FieldError, InputError, Scenario};
 use serde::Deserialize;
@@ -28,8 +39,35 @@ struct ExperimentFile {
     scenario: PathBuf,
     #[serde(default)]
     seed: u64,
+    #[serde(default)]
+    seeds: Vec<u64>,
+    #[serde(default = "yes")]
+    parallel: bool,
+    #[serde(default)]
+    comm: toml::Table,
+    #[serde(default)]
+    sweep: Option<Sweep>,
     #[serde(rename = "planner")]
     planners: Vec<PlannerSpec>,
+}
+
+fn yes() -> bool {
+    true
+}
+
+/// The `[sweep]` section.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Sweep {
+    pub parameter: String,
+    pub values: Vec<toml::Value>,
+}
+
+impl Sweep {
+    /// The summary column holding the swept value: the parameter's last path segment.
+    pub fn column(&self) -> &str {
+        self.parameter.rsplit('.').next().unwrap_or(&self.parameter)
+    }
 }
 
 /// One `[[planner]]` entry.
@@ -50,20 +88,36 @@ impl PlannerSpec {
     }
 }
 
-/// A loaded and validated experiment.
+/// One closed-loop run of an experiment: a planner on a (possibly swept) scenario with a seed.
+#[derive(Debug, Clone)]
+pub struct RunSpec {
+    pub label: String,
+    pub kind: String,
+    pub params: toml::Table,
+    pub scenario: Scenario,
+    pub comm: CommSpec,
+    pub seed: u64,
+    /// (column, value) of the swept parameter, if any.
+    pub sweep: Option<(String, Cell)>,
+}
+
+/// A loaded and validated experiment, expanded into its runs.
 #[derive(Debug, Clone)]
 pub struct Experiment {
     pub file: PathBuf,
     pub name: String,
     pub description: String,
     pub scenario_file: PathBuf,
+    /// The scenario as written (before any sweep override).
     pub scenario: Scenario,
     /// SHA-256 of the scenario file's bytes.
     pub scenario_sha256: String,
     /// SHA-256 of the experiment file's bytes.
     pub experiment_sha256: String,
-    pub seed: u64,
+    pub parallel: bool,
+    pub sweep: Option<Sweep>,
     pub planners: Vec<PlannerSpec>,
+    pub runs: Vec<RunSpec>,
 }
 
 /// Hex SHA-256 of `bytes`.
@@ -71,13 +125,44 @@ pub fn sha256_hex(bytes: &[u8]) -> String {
     Sha256::digest(bytes).iter().map(|b| format!("{b:02x}")).collect()
 }
 
+/// Sets `path` (dot-separated keys) in `table` to `value`, creating tables on the way.
+fn set_path(table: &mut toml::Table, path: &str, value: toml::Value) -> Result<(), String> {
+    let mut keys = path.split('.').peekable();
+    let mut cur = table;
+    while let Some(k) = keys.next() {
+        if k.is_empty() {
+            return Err(format!("empty key in `{path}`"));
+        }
+        if keys.peek().is_none() {
+            cur.insert(k.to_string(), value);
+            return Ok(());
+        }
+        let next = cur.entry(k.to_string()).or_insert_with(|| toml::Value::Table(toml::Table::new()));
+        cur = next.as_table_mut().ok_or_else(|| format!("`{k}` in `{path}` is not a table"))?;
+    }
+    Err(format!("empty parameter path `{path}`"))
+}
+
+/// The value of a sweep as a summary cell: numbers as numbers, tables by their `kind`.
+fn cell_of(v: &toml::Value) -> Cell {
+    match v {
+        toml::Value::Integer(i) => Cell::F64(*i as f64),
+        toml::Value::Float(x) => Cell::F64(*x),
+        toml::Value::Boolean(b) => Cell::Bool(*b),
+        toml::Value::String(s) => Cell::Str(s.clone()),
+        toml::Value::Table(t) => Cell::Str(t.get("kind").and_then(|k| k.as_str()).map(String::from).unwrap_or_else(|| v.to_string())),
+        other => Cell::Str(other.to_string()),
+    }
+}
+
 impl Experiment {
-    /// Reads the experiment file, its scenario, and checks every planner entry by building it.
+    /// Reads the experiment file and its scenario, expands the runs and checks every planner
+    /// entry by building it on every run's scenario.
     pub fn load(file: &Path) -> Result<Self, InputError> {
         let text = read_file(file)?;
         let raw: ExperimentFile = from_toml(file, &text)?;
         let bad = |field: String, reason: String| InputError::field(file, FieldError::new(field, reason));
-        if raw.name.trim().is_empty() || raw.name.contains(['/', '\\']) {
+        if raw.name.trim().is_empty() || raw.name.contains(['/', '\\']) || raw.name.starts_with('.') {
             return Err(bad("name".into(), "expected a non-empty name without path separators".into()));
         }
         if raw.planners.is_empty() {
@@ -86,16 +171,79 @@ impl Experiment {
         let scenario_file = file.parent().unwrap_or(Path::new(".")).join(&raw.scenario);
         let scenario_text = read_file(&scenario_file)?;
         let scenario = Scenario::from_toml_str(&scenario_file, &scenario_text)?;
+        let scenario_table: toml::Table = toml::from_str(&scenario_text)
+            .map_err(|e| InputError::Syntax { file: scenario_file.clone(), format: "TOML", reason: e.to_string() })?;
         let mut labels = std::collections::HashSet::new();
         for (k, p) in raw.planners.iter().enumerate() {
-            let Some(entry) = registry::find(&p.kind) else {
+            if registry::find(&p.kind).is_none() {
                 let known: Vec<_> = registry::PLANNERS.iter().map(|e| e.name).collect();
                 return Err(bad(format!("planner[{k}].kind"), format!("unknown planner `{}`, expected one of {known:?}", p.kind)));
-            };
-            (entry.build)(&scenario, &p.params)
-                .map_err(|e| bad(format!("planner[{k}].params.{}", e.field), e.reason))?;
+            }
             if !labels.insert(p.label().to_string()) {
                 return Err(bad(format!("planner[{k}].label"), format!("duplicate label `{}`", p.label())));
+            }
+        }
+        if let Some(sw) = &raw.sweep {
+            let root = sw.parameter.split('.').next().unwrap_or("");
+            if !matches!(root, "scenario" | "planner" | "comm") || !sw.parameter.contains('.') {
+                return Err(bad("sweep.parameter".into(), format!("expected `scenario.<path>`, `planner.<path>` or `comm.<field>`, got `{}`", sw.parameter)));
+            }
+            if sw.values.is_empty() {
+                return Err(bad("sweep.values".into(), "expected at least one value".into()));
+            }
+        }
+        let seeds = if raw.seeds.is_empty() { vec![raw.seed] } else { raw.seeds.clone() };
+        let values: Vec<Option<(usize, &toml::Value)>> = match &raw.sweep {
+            Some(sw) => sw.values.iter().enumerate().map(Some).collect(),
+            None => vec![None],
+        };
+        let mut runs = Vec::new();
+        for value in &values {
+            let mut scen_table = scenario_table.clone();
+            let mut comm_table = raw.comm.clone();
+            let mut planner_override = None;
+            if let (Some(sw), Some((vi, v))) = (&raw.sweep, value) {
+                let field = format!("sweep.values[{vi}]");
+                let (root, rest) = sw.parameter.split_once('.').expect("checked above");
+                match root {
+                    "scenario" => set_path(&mut scen_table, rest, (*v).clone()),
+                    "comm" => set_path(&mut comm_table, rest, (*v).clone()),
+                    _ => {
+                        planner_override = Some((rest.to_string(), (*v).clone()));
+                        Ok(())
+                    }
+                }
+                .map_err(|e| bad(field, e))?;
+            }
+            let run_scenario = if value.is_some() && raw.sweep.as_ref().is_some_and(|s| s.parameter.starts_with("scenario.")) {
+                let text = toml::to_string(&scen_table).map_err(|e| bad("sweep".into(), e.to_string()))?;
+                Scenario::from_toml_str(&scenario_file, &text).map_err(|e| {
+                    let (vi, v) = value.expect("some");
+                    bad(format!("sweep.values[{vi}]"), format!("{} = {v} gives an invalid scenario: {e}", raw.sweep.as_ref().expect("some").parameter))
+                })?
+            } else {
+                scenario.clone()
+            };
+            let comm: CommSpec = planners::registry::parse_params(&comm_table).map_err(|e| bad(format!("comm.{}", e.field), e.reason))?;
+            comm.validate().map_err(|e| bad(e.field, e.reason))?;
+            for &seed in &seeds {
+                for (k, p) in raw.planners.iter().enumerate() {
+                    let mut params = p.params.clone();
+                    if let Some((path, v)) = &planner_override {
+                        set_path(&mut params, path, v.clone()).map_err(|e| bad("sweep.parameter".into(), e))?;
+                    }
+                    (registry::find(&p.kind).expect("checked").build)(&run_scenario, &params)
+                        .map_err(|e| bad(format!("planner[{k}].params.{}", e.field), e.reason))?;
+                    runs.push(RunSpec {
+                        label: p.label().to_string(),
+                        kind: p.kind.clone(),
+                        params,
+                        scenario: run_scenario.clone(),
+                        comm,
+                        seed,
+                        sweep: raw.sweep.as_ref().zip(*value).map(|(sw, (_, v))| (sw.column().to_string(), cell_of(v))),
+                    });
+                }
             }
         }
         Ok(Self {
@@ -106,8 +254,61 @@ impl Experiment {
             scenario_sha256: sha256_hex(scenario_text.as_bytes()),
             experiment_sha256: sha256_hex(text.as_bytes()),
             scenario,
-            seed: raw.seed,
+            parallel: raw.parallel,
+            sweep: raw.sweep,
             planners: raw.planners,
+            runs,
         })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn write(dir: &Path, name: &str, text: &str) -> PathBuf {
+        let p = dir.join(name);
+        std::fs::write(&p, text).unwrap();
+        p
+    }
+
+    const SCEN: &str = include_str!("../../experiments/scenarios/paper_3uav.toml");
+
+    #[test]
+    fn a_sweep_expands_into_values_times_seeds_times_planners() {
+        let d = tempfile::tempdir().unwrap();
+        write(d.path(), "s.toml", SCEN);
+        let e = write(d.path(), "e.toml", "name = \"sw\"\nscenario = \"s.toml\"\nseeds = [1, 2]\n[sweep]\nparameter = \"scenario.horizon.segments\"\nvalues = [1, 4, 5]\n[[planner]]\nkind = \"dnmpc\"\n[[planner]]\nkind = \"dnmpc\"\nlabel = \"gs\"\n[planner.params]\nupdate = \"gauss_seidel\"\n");
+        let exp = Experiment::load(&e).unwrap();
+        assert_eq!(exp.runs.len(), 3 * 2 * 2);
+        let segs: Vec<usize> = exp.runs.iter().map(|r| r.scenario.horizon.segments).collect();
+        assert_eq!(&segs[..4], &[1, 1, 1, 1]);
+        assert_eq!(segs[11], 5);
+        assert_eq!(exp.runs[3].seed, 2);
+        assert_eq!(exp.runs[1].label, "gs");
+        assert_eq!(exp.runs[5].sweep, Some(("segments".into(), Cell::F64(4.0))));
+    }
+
+    #[test]
+    fn a_sweep_value_that_breaks_the_scenario_is_named() {
+        let d = tempfile::tempdir().unwrap();
+        write(d.path(), "s.toml", SCEN);
+        let e = write(d.path(), "e.toml", "name = \"sw\"\nscenario = \"s.toml\"\n[sweep]\nparameter = \"scenario.horizon.segments\"\nvalues = [2, 3]\n[[planner]]\nkind = \"dnmpc\"\n");
+        let err = Experiment::load(&e).unwrap_err().to_string();
+        assert!(err.contains("sweep.values[1]") && err.contains("not divisible"), "{err}");
+    }
+
+    #[test]
+    fn comm_and_planner_sweeps() {
+        let d = tempfile::tempdir().unwrap();
+        write(d.path(), "s.toml", SCEN);
+        let e = write(d.path(), "e.toml", "name = \"c\"\nscenario = \"s.toml\"\n[sweep]\nparameter = \"comm.delay_s\"\nvalues = [0.0, 0.015]\n[[planner]]\nkind = \"dnmpc\"\n");
+        let exp = Experiment::load(&e).unwrap();
+        assert_eq!(exp.runs[1].comm.delay_s, 0.015);
+        let e = write(d.path(), "e2.toml", "name = \"c\"\nscenario = \"s.toml\"\n[sweep]\nparameter = \"planner.update\"\nvalues = [\"jacobi\", \"sideways\"]\n[[planner]]\nkind = \"dnmpc\"\n");
+        let err = Experiment::load(&e).unwrap_err().to_string();
+        assert!(err.contains("planner[0].params.update"), "{err}");
+        let e = write(d.path(), "e3.toml", "name = \"c\"\nscenario = \"s.toml\"\n[comm]\nloss_probability = 1.5\n[[planner]]\nkind = \"dnmpc\"\n");
+        assert!(Experiment::load(&e).unwrap_err().to_string().contains("comm.loss_probability"));
     }
 }

@@ -19,6 +19,7 @@ pub struct Machine {
 pub struct RunInfo {
     pub planner: String,
     pub kind: String,
+    pub seed: u64,
     pub steps: usize,
     pub wall_time_s: f64,
 }
@@ -26,10 +27,13 @@ pub struct RunInfo {
 #[derive(Debug, Clone, Serialize)]
 pub struct Manifest {
     pub experiment: String,
+    /// Decides whether the folder is up to date (see `execute::fingerprint`).
+    pub fingerprint: String,
     pub experiment_file: String,
     pub experiment_sha256: String,
     pub scenario_file: String,
     pub scenario_sha256: String,
+    pub sweep_parameter: Option<String>,
     pub command: Vec<String>,
     pub swarmbench_version: String,
     pub git_revision: String,
@@ -39,6 +43,8 @@ pub struct Manifest {
     pub machine: Machine,
     pub date_utc: String,
     pub wall_time_s: f64,
+    /// Whether runs shared the cores (affects timing columns).
+    pub parallel_runs: bool,
     pub runs: Vec<RunInfo>,
 }
 

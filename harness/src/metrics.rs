@@ -8,6 +8,8 @@ use planners::{Scenario, UavState};
 #[derive(Debug, Clone, PartialEq)]
 pub struct Summary {
     pub planner: String,
+    /// (column, value) of the swept parameter, written after `planner`.
+    pub sweep: Option<(String, Cell)>,
     pub scenario: String,
     pub seed: u64,
     pub reached: bool,
@@ -103,6 +105,7 @@ pub fn summarize(run: &RunRecord, scenario: &Scenario) -> Summary {
     });
     Summary {
         planner: run.planner.clone(),
+        sweep: run.sweep.clone(),
         scenario: run.scenario.clone(),
         seed: run.seed,
         reached: run.reached,
@@ -147,8 +150,9 @@ impl Summary {
     pub fn row(&self) -> Row {
         let f = |n: &str, x: f64| (n.to_string(), Cell::F64(x));
         let i = |n: &str, x: usize| (n.to_string(), Cell::I64(x as i64));
-        vec![
-            ("planner".into(), Cell::Str(self.planner.clone())),
+        let mut row: Row = vec![("planner".into(), Cell::Str(self.planner.clone()))];
+        row.extend(self.sweep.clone());
+        row.extend([
             ("scenario".into(), Cell::Str(self.scenario.clone())),
             i("seed", self.seed as usize),
             ("reached".into(), Cell::Bool(self.reached)),
@@ -173,7 +177,8 @@ impl Summary {
             i("solver_failures", self.solver_failures),
             i("saturated_inputs", self.saturated_inputs),
             f("mean_iterations", self.mean_iterations),
-        ]
+        ]);
+        row
     }
 }
 
@@ -186,12 +191,14 @@ pub fn step_rows(run: &RunRecord) -> Vec<Row> {
             let v3 = |n: &str, v: &planners::Vec3| -> [(String, Cell); 3] {
                 [f(&format!("{n}_x"), v.x), f(&format!("{n}_y"), v.y), f(&format!("{n}_z"), v.z)]
             };
-            let mut row: Row = vec![
-                ("planner".into(), Cell::Str(run.planner.clone())),
+            let mut row: Row = vec![("planner".into(), Cell::Str(run.planner.clone()))];
+            row.extend(run.sweep.clone());
+            row.extend([
+                ("seed".into(), Cell::I64(run.seed as i64)),
                 ("step".into(), Cell::I64(r.step as i64)),
                 f("time_s", r.time_s),
                 ("uav".into(), Cell::I64(r.uav as i64 + 1)),
-            ];
+            ]);
             row.extend(v3("p", &r.state.p));
             row.extend(v3("v", &r.state.v));
             row.extend(v3("a", &r.input));

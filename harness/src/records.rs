@@ -51,4 +51,6 @@ pub struct RunRecord {
     /// States after the last step.
     pub final_states: Vec<UavState>,
     pub complexity: Complexity,
+    /// (column, value) of the experiment's swept parameter, if any.
+    pub sweep: Option<(String, crate::tables::Cell)>,
 }

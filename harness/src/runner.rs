@@ -2,7 +2,7 @@
 //! saturates and applies the inputs, records, and stops when every UAV is within tolerance of
 //! its target (`reached`) or the time cap is hit.
 
-use crate::comm::Communication;
+use crate::comm::{CommSpec, Communication};
 use crate::error::{Error, Result};
 use crate::plant::Plant;
 use crate::records::{RunRecord, StepRecord};
@@ -19,6 +19,7 @@ use std::path::PathBuf;
 #[derive(Debug, Clone, Default)]
 pub struct RunOptions {
     pub seed: u64,
+    pub comm: CommSpec,
     /// Write every K-th step's per-UAV NLP instances as JSON into the folder.
     pub dump_instances: Option<(usize, PathBuf)>,
 }
@@ -38,7 +39,7 @@ pub fn run(
     let formation = scenario.formation_offsets();
     let obstacles: Vec<Obstacle> = scenario.obstacles.iter().map(Obstacle::from_spec).collect();
     let mut states: Vec<UavState> = scenario.uavs.iter().map(|u| UavState { p: u.position, v: u.velocity }).collect();
-    let mut comm = Communication::new(n, hz.stages, h, dt);
+    let mut comm = Communication::new(&states, hz.stages, h, dt, opts.comm, opts.seed);
     let mut plant = Plant::new(&scenario.disturbance, opts.seed);
     let b = &scenario.bounds;
     let veh = &scenario.vehicle;
@@ -55,7 +56,7 @@ pub fn run(
             break reached;
         }
         let snaps = snapshots(&obstacles, t);
-        let neighbours = comm.deliver(&states);
+        let neighbours = comm.deliver(&states, t);
         let obs = Observation { step, time_s: t, states: &states, obstacles: &snaps, neighbours: &neighbours };
         let plans = planner.plan(&obs);
         check_plans(&plans, n, hz.stages, label)?;
@@ -110,6 +111,7 @@ pub fn run(
         records,
         final_states: states,
         complexity: planner.complexity(),
+        sweep: None,
     })
 }
 
