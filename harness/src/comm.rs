@@ -1,16 +1,21 @@
 //! The communication model: what each UAV receives of its neighbours' plans, and how old it is.
 //!
-//! At step t every UAV j broadcasts p̂_j(τ | t): its previous plan's inputs shifted by Δ and
-//! Euler-integrated from its current state (Algorithm 1, step 3; hover at t = 0, Remark 3).
-//! A broadcast made at t_b reaches each receiver at t_b + `delay_s` unless it is lost, each
-//! (broadcast, receiver) independently with probability `loss_probability` (seeded). A receiver
-//! uses the last broadcast it has received, re-indexed by its age t − t_b (positions
-//! interpolated within the predicted trajectory, [`Trajectory::aged`]), so delays that are not
-//! multiples of Δ are honoured exactly. Before anything arrives, a receiver assumes the sender
-//! hovers at its initial state.
+//! Every UAV j broadcasts p̂_j(τ | t_b): its latest plan's inputs shifted to t_b and
+//! Euler-integrated from its state at t_b (Algorithm 1, step 3; hover before its first plan,
+//! Remark 3). With a latency d, what a receiver has at its control instant t is the broadcast
+//! "as of" t_b = t − d. Broadcasting is continuous, so a delay that is not a multiple of Δ is
+//! honoured exactly: the sender's state at t_b is the plant's state within the step (exact
+//! double integrator with the applied acceleration), its plan is the one made at the last step
+//! before t_b, shifted by the time since. The receiver re-indexes the broadcast by its age
+//! t − t_b (positions interpolated within the prediction, [`Trajectory::aged`]). Each
+//! (sender, receiver, instant) delivery is lost with probability `loss_probability` (seeded);
+//! a receiver then keeps the last prediction it got, aged. Before anything arrives, a receiver
+//! assumes the sender hovers at its initial state. With d = 0 and no loss this is the ideal
+//! exchange of Algorithm 1.
 
+use planners::dynamics::exact_step;
 use planners::trajectory::Trajectory;
-use planners::{NeighbourInfo, UavState};
+use planners::{NeighbourInfo, UavState, Vec3};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use serde::{Deserialize, Serialize};
@@ -38,6 +43,16 @@ impl CommSpec {
     }
 }
 
+/// One step of a sender, kept while a delayed receiver may still need it.
+#[derive(Debug, Clone)]
+struct Sent {
+    t: f64,
+    state: UavState,
+    /// The acceleration the plant applied over the step (input + disturbance).
+    accel: Vec3,
+    plan: Trajectory,
+}
+
 /// Broadcast state between steps.
 pub struct Communication {
     spec: CommSpec,
@@ -45,10 +60,9 @@ pub struct Communication {
     h: f64,
     delta: f64,
     initial: Vec<UavState>,
-    last_plans: Vec<Option<Trajectory>>,
-    /// Per sender: broadcasts made but not yet delivered, oldest first.
-    in_flight: Vec<VecDeque<(f64, Arc<Trajectory>)>>,
-    /// received[i][j]: the newest broadcast of j that i has received.
+    /// Per sender, its recent steps, oldest first.
+    history: Vec<VecDeque<Sent>>,
+    /// received[i][j]: the newest broadcast of j that i has received, and its t_b.
     received: Vec<Vec<Option<(f64, Arc<Trajectory>)>>>,
     rng: ChaCha8Rng,
 }
@@ -62,42 +76,38 @@ impl Communication {
             h,
             delta,
             initial: initial.to_vec(),
-            last_plans: vec![None; n],
-            in_flight: vec![VecDeque::new(); n],
+            history: vec![VecDeque::new(); n],
             received: vec![vec![None; n]; n],
-            rng: ChaCha8Rng::seed_from_u64(seed ^ 0xC0_11_u64),
+            rng: ChaCha8Rng::seed_from_u64(seed ^ 0xC011),
         }
     }
 
-    /// This step's broadcast of every UAV.
-    fn broadcasts(&self, states: &[UavState]) -> Vec<Trajectory> {
-        states
-            .iter()
-            .zip(&self.last_plans)
-            .map(|(s, plan)| match plan {
-                Some(plan) => plan.shifted(s.p, s.v, self.delta),
-                None => Trajectory::hover(s.p, s.v, self.stages, self.h),
-            })
-            .collect()
+    /// Sender j's broadcast as of time `tb`.
+    fn broadcast(&self, j: usize, tb: f64) -> Trajectory {
+        // The last step strictly before tb (a plan made at tb itself is not yet broadcast).
+        match self.history[j].iter().rev().find(|s| s.t < tb - 1e-12) {
+            Some(s) => {
+                let dt = tb - s.t;
+                let (p, v) = exact_step(&s.state.p, &s.state.v, &s.accel, dt);
+                s.plan.shifted(p, v, dt)
+            }
+            None => {
+                let s = self.initial[j];
+                Trajectory::hover(s.p, s.v, self.stages, self.h)
+            }
+        }
     }
 
-    /// Makes this step's broadcasts, delivers what has arrived by `t`, and returns for each
-    /// receiver i what it knows of every other UAV.
-    pub fn deliver(&mut self, states: &[UavState], t: f64) -> Vec<Vec<NeighbourInfo>> {
-        let n = states.len();
-        for (j, b) in self.broadcasts(states).into_iter().enumerate() {
-            self.in_flight[j].push_back((t, Arc::new(b)));
-        }
-        // A small tolerance keeps t_b + d = t (d a multiple of Δ) on time despite rounding.
-        let arrived_by = t - self.spec.delay_s + 1e-9;
+    /// What each receiver knows of every other UAV at its control instant `t`.
+    pub fn deliver(&mut self, t: f64) -> Vec<Vec<NeighbourInfo>> {
+        let n = self.initial.len();
+        let tb = (t - self.spec.delay_s).max(0.0);
         for j in 0..n {
-            while self.in_flight[j].front().is_some_and(|(tb, _)| *tb <= arrived_by) {
-                let (tb, traj) = self.in_flight[j].pop_front().expect("front exists");
-                for i in (0..n).filter(|&i| i != j) {
-                    let lost = self.spec.loss_probability > 0.0 && self.rng.random::<f64>() < self.spec.loss_probability;
-                    if !lost {
-                        self.received[i][j] = Some((tb, traj.clone()));
-                    }
+            let b = Arc::new(self.broadcast(j, tb));
+            for i in (0..n).filter(|&i| i != j) {
+                let lost = self.spec.loss_probability > 0.0 && self.rng.random::<f64>() < self.spec.loss_probability;
+                if !lost {
+                    self.received[i][j] = Some((tb, b.clone()));
                 }
             }
         }
@@ -105,26 +115,34 @@ impl Communication {
             .map(|i| {
                 (0..n)
                     .filter(|&j| j != i)
-                    .map(|j| match &self.received[i][j] {
-                        Some((tb, traj)) => {
-                            let age_s = t - tb;
-                            let trajectory = if age_s.abs() < 1e-12 { (**traj).clone() } else { traj.aged(age_s) };
-                            NeighbourInfo { id: j, trajectory, age_s }
-                        }
-                        None => {
-                            let s = self.initial[j];
-                            NeighbourInfo { id: j, trajectory: Trajectory::hover(s.p, s.v, self.stages, self.h), age_s: t }
-                        }
+                    .map(|j| {
+                        let (tb, traj) = match &self.received[i][j] {
+                            Some((tb, traj)) => (*tb, (**traj).clone()),
+                            None => {
+                                let s = self.initial[j];
+                                (0.0, Trajectory::hover(s.p, s.v, self.stages, self.h))
+                            }
+                        };
+                        let age_s = t - tb;
+                        let trajectory = if age_s.abs() < 1e-12 { traj } else { traj.aged(age_s) };
+                        NeighbourInfo { id: j, trajectory, age_s }
                     })
                     .collect()
             })
             .collect()
     }
 
-    /// Stores the plans made at this step; the next step's broadcasts shift them.
-    pub fn publish(&mut self, plans: impl IntoIterator<Item = Trajectory>) {
-        for (slot, p) in self.last_plans.iter_mut().zip(plans) {
-            *slot = Some(p);
+    /// Records the step made at `t`: the states it started from, the accelerations the plant
+    /// applied, and the plans.
+    pub fn record(&mut self, t: f64, states: &[UavState], accels: &[Vec3], plans: impl IntoIterator<Item = Trajectory>) {
+        // Keep what a receiver delayed by d may still ask for: steps from t − d − Δ on.
+        let keep_from = t - self.spec.delay_s - 2.0 * self.delta;
+        for (j, plan) in plans.into_iter().enumerate() {
+            let h = &mut self.history[j];
+            h.push_back(Sent { t, state: states[j], accel: accels[j], plan });
+            while h.len() > 1 && h[1].t <= keep_from {
+                h.pop_front();
+            }
         }
     }
 }
@@ -132,7 +150,6 @@ impl Communication {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use planners::Vec3;
 
     fn two() -> [UavState; 2] {
         [UavState { p: Vec3::zeros(), v: Vec3::new(0.1, 0.0, 0.0) }, UavState { p: Vec3::new(1.0, 0.0, 0.0), v: Vec3::zeros() }]
@@ -142,42 +159,59 @@ mod tests {
         Trajectory::rollout(Vec3::zeros(), Vec3::zeros(), (0..4).map(|q| Vec3::new(q as f64, 0.0, 0.0)).collect(), 0.1)
     }
 
-    #[test]
-    fn first_broadcast_is_hover_then_the_shifted_plan() {
-        let s = two();
-        let mut c = Communication::new(&s, 4, 0.1, 0.1, CommSpec::default(), 0);
-        let d = c.deliver(&s, 0.0);
-        assert_eq!(d[0].len(), 1);
-        assert_eq!((d[0][0].id, d[0][0].age_s), (1, 0.0));
-        assert!(d[0][0].trajectory.a.iter().all(|a| a.norm() == 0.0));
-        c.publish([ramp(), ramp()]);
-        let d = c.deliver(&s, 0.1);
-        // Inputs advanced by one stage, last held, rooted at the sender's current state.
-        let ax: Vec<f64> = d[1][0].trajectory.a.iter().map(|a| a.x).collect();
-        assert_eq!(ax, vec![1.0, 2.0, 3.0, 3.0]);
-        assert_eq!(d[1][0].trajectory.p[0], s[0].p);
+    /// Advances the two UAVs one step of 0.1 s with the ramp plan's first input.
+    fn step(c: &mut Communication, s: &mut [UavState; 2], t: f64) {
+        let a = [Vec3::zeros(), Vec3::zeros()];
+        c.record(t, s, &a, [ramp(), ramp()]);
+        for x in s.iter_mut() {
+            let (p, v) = exact_step(&x.p, &x.v, &Vec3::zeros(), 0.1);
+            *x = UavState { p, v };
+        }
     }
 
     #[test]
-    fn delayed_broadcasts_arrive_late_with_their_age() {
-        let s = two();
-        // 0.25 s delay with Δ = 0.1: not a multiple of Δ.
-        let spec = CommSpec { delay_s: 0.25, loss_probability: 0.0 };
+    fn first_broadcast_is_hover_then_the_shifted_plan() {
+        let mut s = two();
+        let mut c = Communication::new(&s, 4, 0.1, 0.1, CommSpec::default(), 0);
+        let d = c.deliver(0.0);
+        assert_eq!(d[0].len(), 1);
+        assert_eq!((d[0][0].id, d[0][0].age_s), (1, 0.0));
+        assert!(d[0][0].trajectory.a.iter().all(|a| a.norm() == 0.0));
+        step(&mut c, &mut s, 0.0);
+        let d = c.deliver(0.1);
+        // Inputs advanced by one stage, last held, rooted at the sender's current state.
+        let ax: Vec<f64> = d[1][0].trajectory.a.iter().map(|a| a.x).collect();
+        assert_eq!(ax, vec![1.0, 2.0, 3.0, 3.0]);
+        assert!((d[1][0].trajectory.p[0] - s[0].p).norm() < 1e-15);
+        assert_eq!(d[1][0].age_s, 0.0);
+    }
+
+    #[test]
+    fn delayed_broadcasts_are_taken_as_of_t_minus_d_and_aged() {
+        let mut s = two();
+        // 0.025 s delay with Δ = 0.1: not a multiple of Δ.
+        let spec = CommSpec { delay_s: 0.025, loss_probability: 0.0 };
         let mut c = Communication::new(&s, 4, 0.1, 0.1, spec, 0);
-        for k in 0..6 {
+        let d = c.deliver(0.0);
+        assert_eq!(d[0][0].age_s, 0.0, "before t = d the initial state is all there is");
+        step(&mut c, &mut s, 0.0);
+        let d = c.deliver(0.1);
+        let nb = &d[1][0];
+        assert!((nb.age_s - 0.025).abs() < 1e-12, "age {}", nb.age_s);
+        // As of t_b = 0.075: UAV 0 had moved 0.1·0.075 along x; the plan was shifted by 0.075
+        // (stage 0 input, as 0.075 < h) and the result re-indexed by the age 0.025.
+        let tb_plan = ramp().shifted(Vec3::new(0.0075, 0.0, 0.0), Vec3::new(0.1, 0.0, 0.0), 0.075);
+        assert!((nb.trajectory.p[0] - tb_plan.position_at(0.025)).norm() < 1e-12);
+        // A longer delay reaches further back.
+        let spec = CommSpec { delay_s: 0.175, loss_probability: 0.0 };
+        let mut s = two();
+        let mut c = Communication::new(&s, 4, 0.1, 0.1, spec, 0);
+        for k in 0..4 {
             let t = k as f64 * 0.1;
-            let d = c.deliver(&s, t);
-            let age = d[0][0].age_s;
-            if t < 0.25 {
-                // Nothing has arrived: the initial-state assumption, aged since t = 0.
-                assert!((age - t).abs() < 1e-12, "t = {t}: age {age}");
-            } else {
-                // The newest broadcast made at t_b ≤ t − 0.25, i.e. age in [0.25, 0.35).
-                assert!((0.25 - 1e-9..0.35).contains(&age), "t = {t}: age {age}");
-                let tb = ((t - 0.25) / 0.1 + 1e-9).floor() * 0.1;
-                assert!((age - (t - tb)).abs() < 1e-9);
-            }
-            c.publish([ramp(), ramp()]);
+            let d = c.deliver(t);
+            let want = if t < 0.175 { t } else { 0.175 };
+            assert!((d[0][0].age_s - want).abs() < 1e-12, "t = {t}: age {}", d[0][0].age_s);
+            step(&mut c, &mut s, t);
         }
     }
 
@@ -185,29 +219,31 @@ mod tests {
     fn aged_positions_are_interpolated_in_the_broadcast() {
         let traj = ramp();
         let aged = traj.aged(0.15);
-        // Node 0 of the aged trajectory is the broadcast's position at 0.15 s.
         assert!((aged.p[0] - traj.position_at(0.15)).norm() < 1e-15);
         assert!((aged.p[0].x - 0.5 * (traj.p[1].x + traj.p[2].x)).abs() < 1e-12);
     }
 
     #[test]
     fn lost_broadcasts_leave_the_last_one_aging() {
-        let s = two();
         let spec = CommSpec { delay_s: 0.0, loss_probability: 0.5 };
-        let mut c = Communication::new(&s, 4, 0.1, 0.1, spec, 42);
-        let mut ages = Vec::new();
-        for k in 0..200 {
-            let d = c.deliver(&s, k as f64 * 0.1);
-            ages.push(d[0][0].age_s);
-            c.publish([ramp(), ramp()]);
-        }
-        // Every age is a whole number of steps; about half the broadcasts are lost.
-        assert!(ages.iter().all(|a| ((a / 0.1).round() * 0.1 - a).abs() < 1e-9));
-        let fresh = ages.iter().filter(|a| **a < 1e-9).count();
+        let ages = |seed: u64| -> Vec<f64> {
+            let mut s = two();
+            let mut c = Communication::new(&s, 4, 0.1, 0.1, spec, seed);
+            (0..200)
+                .map(|k| {
+                    let t = k as f64 * 0.1;
+                    let a = c.deliver(t)[0][0].age_s;
+                    step(&mut c, &mut s, t);
+                    a
+                })
+                .collect()
+        };
+        let a = ages(42);
+        // Every age is a whole number of steps; about half the deliveries are lost.
+        assert!(a.iter().all(|x| ((x / 0.1).round() * 0.1 - x).abs() < 1e-9));
+        let fresh = a.iter().filter(|x| **x < 1e-9).count();
         assert!((70..130).contains(&fresh), "{fresh} of 200 received with p = 0.5");
-        // Same seed, same losses.
-        let mut c2 = Communication::new(&s, 4, 0.1, 0.1, spec, 42);
-        let again: Vec<f64> = (0..200).map(|k| { let a = c2.deliver(&s, k as f64 * 0.1)[0][0].age_s; c2.publish([ramp(), ramp()]); a }).collect();
-        assert_eq!(ages, again);
+        assert_eq!(a, ages(42), "same seed, same losses");
+        assert_ne!(a, ages(43));
     }
 }

@@ -24,6 +24,9 @@ pub struct Summary {
     pub max_step_time_s: f64,
     pub p99_step_time_s: f64,
     pub min_obstacle_distance: f64,
+    /// min over samples of (distance to the axis − that obstacle's safety radius); < 0 is a
+    /// violation. Differs from `min_obstacle_distance − r` when radii differ.
+    pub min_obstacle_clearance: f64,
     pub min_inter_uav_distance: f64,
     pub rms_formation_error: f64,
     pub control_effort: f64,
@@ -92,13 +95,18 @@ pub fn summarize(run: &RunRecord, scenario: &Scenario) -> Summary {
             }
         }
     }
+    let radii: Vec<f64> = scenario.obstacles.iter().map(|o| o.radius).collect();
+    let mut min_clear = f64::INFINITY;
     for r in recs {
-        for d in &r.obstacle_distances {
+        for (d, rad) in r.obstacle_distances.iter().zip(&radii) {
             min_obs = min_obs.min(*d);
+            min_clear = min_clear.min(d - rad);
         }
     }
-    let final_obs = final_obstacle_distance(run, scenario);
-    min_obs = min_obs.min(final_obs);
+    for (d, rad) in final_obstacle_distances(run, scenario).iter().zip(radii.iter().cycle()) {
+        min_obs = min_obs.min(*d);
+        min_clear = min_clear.min(d - rad);
+    }
     let sum_parts = recs.iter().fold(planners::cost::stage::CostParts::default(), |mut acc, r| {
         acc.add(&r.parts.scaled(dt));
         acc
@@ -118,6 +126,7 @@ pub fn summarize(run: &RunRecord, scenario: &Scenario) -> Summary {
         max_step_time_s: times.last().copied().unwrap_or(f64::NAN),
         p99_step_time_s: percentile(&times, 99.0),
         min_obstacle_distance: min_obs,
+        min_obstacle_clearance: min_clear,
         min_inter_uav_distance: min_sep,
         rms_formation_error: if fe_n == 0 { f64::NAN } else { (fe_sum / fe_n as f64).sqrt() },
         control_effort: recs.iter().map(|r| r.input.norm_squared() * dt).sum(),
@@ -133,8 +142,8 @@ pub fn summarize(run: &RunRecord, scenario: &Scenario) -> Summary {
     }
 }
 
-/// Horizontal distance of the final states to every obstacle at the final time.
-fn final_obstacle_distance(run: &RunRecord, scenario: &Scenario) -> f64 {
+/// Horizontal distances of the final states to every obstacle at the final time, UAV-major.
+fn final_obstacle_distances(run: &RunRecord, scenario: &Scenario) -> Vec<f64> {
     let snaps = planners::obstacle::snapshots(
         &scenario.obstacles.iter().map(planners::obstacle::Obstacle::from_spec).collect::<Vec<_>>(),
         run.t_final_s,
@@ -142,7 +151,7 @@ fn final_obstacle_distance(run: &RunRecord, scenario: &Scenario) -> f64 {
     run.final_states
         .iter()
         .flat_map(|s| snaps.iter().map(move |o| planners::geometry::horizontal_distance(&s.p, &o.center)))
-        .fold(f64::INFINITY, f64::min)
+        .collect()
 }
 
 impl Summary {
@@ -165,6 +174,7 @@ impl Summary {
             f("max_step_time_s", self.max_step_time_s),
             f("p99_step_time_s", self.p99_step_time_s),
             f("min_obstacle_distance", self.min_obstacle_distance),
+            f("min_obstacle_clearance", self.min_obstacle_clearance),
             f("min_inter_uav_distance", self.min_inter_uav_distance),
             f("rms_formation_error", self.rms_formation_error),
             f("control_effort", self.control_effort),

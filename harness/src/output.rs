@@ -31,6 +31,7 @@ pub const MARKDOWN_COLUMNS: &[&str] = &[
     "p99_step_time_s",
     "max_step_time_s",
     "min_obstacle_distance",
+    "min_obstacle_clearance",
     "min_inter_uav_distance",
     "rms_formation_error",
     "control_effort",

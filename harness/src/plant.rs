@@ -44,9 +44,9 @@ impl Plant {
         d
     }
 
-    /// Advances one UAV by `dt` under `input` plus `disturbance`.
-    pub fn step(state: &UavState, input: &Vec3, disturbance: &Vec3, dt: f64) -> UavState {
-        let (p, v) = exact_step(&state.p, &state.v, &(input + disturbance), dt);
+    /// Advances one UAV by `dt` under the total acceleration `accel` (input + disturbance).
+    pub fn step(state: &UavState, accel: &Vec3, dt: f64) -> UavState {
+        let (p, v) = exact_step(&state.p, &state.v, accel, dt);
         UavState { p, v }
     }
 }

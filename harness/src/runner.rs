@@ -56,7 +56,7 @@ pub fn run(
             break reached;
         }
         let snaps = snapshots(&obstacles, t);
-        let neighbours = comm.deliver(&states, t);
+        let neighbours = comm.deliver(t);
         let obs = Observation { step, time_s: t, states: &states, obstacles: &snaps, neighbours: &neighbours };
         let plans = planner.plan(&obs);
         check_plans(&plans, n, hz.stages, label)?;
@@ -90,11 +90,10 @@ pub fn run(
                 prediction: plan.prediction.p.clone(),
             });
         }
-        let inputs: Vec<Vec3> = records[records.len() - n..].iter().map(|r| r.input).collect();
-        comm.publish(plans.into_iter().map(|p| p.prediction));
-        for (s, a) in states.iter_mut().zip(&inputs) {
-            let d = plant.disturbance(t);
-            *s = Plant::step(s, a, &d, dt);
+        let accels: Vec<Vec3> = records[records.len() - n..].iter().map(|r| r.input + plant.disturbance(t)).collect();
+        comm.record(t, &states, &accels, plans.into_iter().map(|p| p.prediction));
+        for (s, a) in states.iter_mut().zip(&accels) {
+            *s = Plant::step(s, a, dt);
         }
         step += 1;
         progress(step as f64 * dt);
