@@ -16,6 +16,7 @@ pub mod dnmpc;
 pub mod dynamics;
 pub mod error;
 pub mod geometry;
+pub mod ipopt;
 pub mod nlp;
 pub mod obstacle;
 pub mod planner;

@@ -9,6 +9,7 @@
 mod warm_start;
 
 use crate::error::FieldError;
+use crate::ipopt::{Ipopt, IpoptSettings};
 use crate::nlp::{solve_instance, Instance, NeighbourPrediction, NlpParams, Workspace};
 use crate::planner::{Complexity, Observation, Planner, SolveStatus, UavPlan, UavState};
 use crate::registry::{parse_params, PlannerEntry};
@@ -22,7 +23,7 @@ pub use warm_start::shift_segments;
 /// The registry entry.
 pub const ENTRY: PlannerEntry = PlannerEntry {
     name: "dnmpc",
-    summary: "distributed NMPC of Cui, Zeng & Li (2026): 3M+1 variables, exact penalties, native projected Newton",
+    summary: "distributed NMPC of Cui, Zeng & Li (2026): 3M+1 variables, exact penalties, native projected Newton or Ipopt",
     build: |s, p| Ok(Box::new(Dnmpc::new(s, parse_params(p)?)?)),
 };
 
@@ -37,12 +38,38 @@ pub enum UpdateOrder {
     GaussSeidel,
 }
 
+/// Which solver each UAV's NLP goes to (the same objective and gradient code either way).
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum BackendKind {
+    /// Projected Newton in log-ω ([`Native`]), configured by `solver`.
+    #[default]
+    Native,
+    /// Ipopt with an L-BFGS Hessian ([`Ipopt`]), configured by `ipopt`.
+    Ipopt,
+}
+
 /// Parameters of the `dnmpc` planner in an experiment file.
 #[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct DnmpcParams {
     pub update: UpdateOrder,
+    /// `"native"` (default) or `"ipopt"`.
+    pub backend: BackendKind,
+    /// Settings of the native backend.
     pub solver: Settings,
+    /// Settings of the Ipopt backend.
+    pub ipopt: IpoptSettings,
+}
+
+impl DnmpcParams {
+    /// A fresh backend of the selected kind for NLPs of `dim` variables.
+    fn backend(&self, dim: usize) -> Box<dyn Backend> {
+        match self.backend {
+            BackendKind::Native => Box::new(Native::new(dim, self.solver)),
+            BackendKind::Ipopt => Box::new(Ipopt::new(self.ipopt)),
+        }
+    }
 }
 
 /// One UAV's solver state, reused across steps.
@@ -73,7 +100,7 @@ impl Dnmpc {
             .map(|u| Agent {
                 target: UavState { p: u.target_position, v: u.target_velocity },
                 workspace: Workspace::new(nlp.horizon.stages, nlp.horizon.segments, nlp.h()),
-                backend: Box::new(Native::new(nlp.dim(), params.solver)),
+                backend: params.backend(nlp.dim()),
                 last: None,
             })
             .collect();
@@ -135,7 +162,7 @@ impl Planner for Dnmpc {
                 Outcome::Converged => SolveStatus::Converged,
                 Outcome::MaxIterations => SolveStatus::MaxIterations,
                 Outcome::Stalled => SolveStatus::Stalled,
-                Outcome::NonFinite => SolveStatus::Failed,
+                Outcome::NonFinite | Outcome::Failed => SolveStatus::Failed,
             };
             agent.last = Some(sol.x.clone());
             plans.push(UavPlan {
@@ -167,5 +194,21 @@ impl Planner for Dnmpc {
 
     fn last_instances(&self) -> Vec<serde_json::Value> {
         self.last_instances.iter().map(|i| serde_json::to_value(i).expect("instances serialize")).collect()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn backend_is_selected_by_name_and_defaults_to_native() {
+        let p: DnmpcParams = parse_params(&toml::toml! { backend = "ipopt" }).unwrap();
+        assert_eq!(p.backend, BackendKind::Ipopt);
+        assert_eq!(p.backend(7).name(), "ipopt");
+        let p: DnmpcParams = parse_params(&toml::Table::new()).unwrap();
+        assert_eq!(p.backend(7).name(), "native");
+        let e = parse_params::<DnmpcParams>(&toml::toml! { backend = "cplex" }).unwrap_err();
+        assert_eq!(e.field, "backend");
     }
 }

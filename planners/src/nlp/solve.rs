@@ -109,5 +109,5 @@ pub fn trajectory_parts(inst: &Instance, traj: &Trajectory) -> CostParts {
 
 /// Whether a solve's outcome is usable as is.
 pub fn usable(report: &Report) -> bool {
-    report.objective.is_finite() && report.outcome != Outcome::NonFinite
+    report.objective.is_finite() && !matches!(report.outcome, Outcome::NonFinite | Outcome::Failed)
 }

@@ -56,6 +56,9 @@ pub enum Outcome {
     Stalled,
     /// The objective or its gradient was not finite at the start.
     NonFinite,
+    /// The solver reported an error outside its iterations (e.g. an invalid option, a
+    /// panicking callback); the start is returned unchanged.
+    Failed,
 }
 
 /// Result of one solve.

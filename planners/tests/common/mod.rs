@@ -1,0 +1,4 @@
+//! Test problems shared by the integration tests.
+#![allow(dead_code)]
+
+pub mod hs071;
