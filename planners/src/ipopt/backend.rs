@@ -23,7 +23,9 @@ use serde::{Deserialize, Serialize};
 pub struct IpoptSettings {
     /// Ipopt `tol`.
     pub tol: f64,
-    /// Ipopt `max_iter`.
+    /// Ipopt `max_iter`. 500, not Ipopt's 3000: on 2 of the 36 paper instances L-BFGS reaches
+    /// the native optimum (to 1e-14) but never meets `tol` in the stiff ω direction, and
+    /// 3000 iterations cost ~7–10 s there.
     pub max_iter: i32,
     /// Warm-start the bound multipliers from the previous successful solve of this backend
     /// (same dimension), with the warm-start options of [`super::options::WARM_START`].
@@ -32,7 +34,7 @@ pub struct IpoptSettings {
 
 impl Default for IpoptSettings {
     fn default() -> Self {
-        Self { tol: 1e-8, max_iter: 3000, warm_start: false }
+        Self { tol: 1e-8, max_iter: 500, warm_start: false }
     }
 }
 
