@@ -17,6 +17,7 @@ pub mod dynamics;
 pub mod error;
 pub mod geometry;
 pub mod ipopt;
+pub mod luis_nlp;
 pub mod nlp;
 pub mod obstacle;
 pub mod planner;
