@@ -14,6 +14,8 @@ pub const START: [f64; 4] = [1.0, 5.0, 5.0, 1.0];
 pub struct Hs071 {
     pub panic_at_eval: Option<u32>,
     pub evals: u32,
+    /// Calls of `hessian_values` (zero under L-BFGS).
+    pub hess_evals: u32,
 }
 
 impl Nlp for Hs071 {
@@ -64,6 +66,7 @@ impl Nlp for Hs071 {
         Some((0..4).flat_map(|r| (0..=r).map(move |c| (r, c))).collect())
     }
     fn hessian_values(&mut self, x: &[f64], s: f64, l: &[f64], v: &mut [f64]) -> bool {
+        self.hess_evals += 1;
         // Order: (0,0) (1,0) (1,1) (2,0) (2,1) (2,2) (3,0) (3,1) (3,2) (3,3).
         v[0] = s * 2.0 * x[3] + l[1] * 2.0;
         v[1] = s * x[3] + l[0] * x[2] * x[3];
