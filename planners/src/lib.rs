@@ -10,6 +10,7 @@
 //! Sign conventions follow `../shared/paper/ERRATA.md`; each reconstructed formula is a named
 //! function in [`cost`] whose doc comment quotes the reading it implements.
 
+pub mod apf;
 pub mod attitude;
 pub mod cost;
 pub mod dnmpc;
