@@ -12,6 +12,7 @@
 
 pub mod apf;
 pub mod attitude;
+pub mod cnmpc;
 pub mod cost;
 pub mod dnmpc;
 pub mod dynamics;
@@ -23,6 +24,8 @@ pub mod planner;
 pub mod registry;
 pub mod scenario;
 pub mod solver;
+#[cfg(test)]
+pub(crate) mod testing;
 pub mod trajectory;
 
 pub use error::{FieldError, InputError};

@@ -20,6 +20,7 @@ pub struct PlannerEntry {
 pub const PLANNERS: &[PlannerEntry] = &[
     crate::dnmpc::ENTRY,
     crate::apf::ENTRY,
+    crate::cnmpc::ENTRY,
 ];
 
 /// The entry named `name`.

@@ -11,6 +11,7 @@
 pub mod instance;
 pub mod objective;
 pub mod params;
+pub mod sensitivity;
 pub mod solve;
 
 pub use instance::{Instance, NeighbourPrediction};

@@ -8,9 +8,15 @@
 //! evaluation allocates nothing.
 
 use super::instance::Instance;
+use super::params::NlpParams;
+use super::sensitivity::Sensitivities;
 use crate::cost::{self, Need, StageModel, StageVars, A, P, V, W};
 use crate::dynamics::{euler_step, segment_of_stage};
 use crate::geometry::Vec3;
+use crate::obstacle::ObstacleSnapshot;
+use crate::planner::UavState;
+use crate::scenario::Horizon;
+use crate::trajectory::Trajectory;
 use nalgebra::{DMatrix, DVector};
 
 /// Preallocated buffers for one (N, M).
@@ -19,10 +25,7 @@ pub struct Workspace {
     stages: usize,
     segments: usize,
     h: f64,
-    seg: Vec<usize>,
-    /// S_p[q][k] and S_v[q][k], row-major N × M.
-    sp: Vec<f64>,
-    sv: Vec<f64>,
+    sens: Sensitivities,
     stage: StageModel,
     /// Gradient of the last evaluation with `Need::Gradient` or more.
     pub grad: DVector<f64>,
@@ -34,24 +37,12 @@ pub struct Workspace {
 
 impl Workspace {
     pub fn new(stages: usize, segments: usize, h: f64) -> Self {
-        let seg: Vec<usize> = (0..stages).map(|q| segment_of_stage(q, stages, segments)).collect();
-        let mut sp = vec![0.0; stages * segments];
-        let mut sv = vec![0.0; stages * segments];
-        for q in 0..stages {
-            for r in 0..q {
-                let k = seg[r];
-                sv[q * segments + k] += h;
-                sp[q * segments + k] += h * h * (q - 1 - r) as f64;
-            }
-        }
         let n = 3 * segments + 1;
         Self {
             stages,
             segments,
             h,
-            seg,
-            sp,
-            sv,
+            sens: Sensitivities::new(stages, segments, h),
             stage: StageModel::default(),
             grad: DVector::zeros(n),
             hess: DMatrix::zeros(n, n),
@@ -80,20 +71,45 @@ impl Workspace {
 /// obstacle and collision terms.
 pub fn add_stage_terms(inst: &Instance, q: usize, z: &StageVars, need: Need, m: &mut StageModel) {
     let pr = &inst.params;
-    let tau = q as f64 * pr.h();
-    cost::target::add(pr.weights.beta1, &inst.target.p, &inst.target.v, z, need, m);
+    add_own_terms(pr, &inst.target, &[], q, z, need, m);
+    for nb in &inst.neighbours {
+        add_pair_terms(pr, &nb.positions[q], nb.theta.as_ref(), z, need, m);
+    }
+    add_obstacle_terms(pr, &inst.obstacles, q, z, need, m);
+}
+
+/// The terms of L̂ that involve one UAV alone: target, control, velocity and obstacles.
+pub fn add_own_terms(
+    pr: &NlpParams,
+    target: &UavState,
+    obstacles: &[ObstacleSnapshot],
+    q: usize,
+    z: &StageVars,
+    need: Need,
+    m: &mut StageModel,
+) {
+    cost::target::add(pr.weights.beta1, &target.p, &target.v, z, need, m);
     cost::control::add(pr.weights.beta3, z, need, m);
     cost::velocity::add(&pr.bounds.v_min, &pr.bounds.v_max, &pr.penalty, z, need, m);
-    for nb in &inst.neighbours {
-        let pj = &nb.positions[q];
-        if let Some(theta) = &nb.theta {
-            cost::formation::add(pr.weights.beta2, pj, theta, z, need, m);
-        }
-        cost::collision::add(pr.xi_pr, pj, &pr.penalty, z, need, m);
-    }
-    for o in &inst.obstacles {
+    add_obstacle_terms(pr, obstacles, q, z, need, m);
+}
+
+/// The obstacle terms at stage q (obstacles predicted at constant velocity).
+fn add_obstacle_terms(pr: &NlpParams, obstacles: &[ObstacleSnapshot], q: usize, z: &StageVars, need: Need, m: &mut StageModel) {
+    let tau = q as f64 * pr.h();
+    for o in obstacles {
         cost::obstacle::add(&o.center_after(tau), &o.velocity, o.radius, &pr.obstacle_penalty, z, need, m);
     }
+}
+
+/// The terms of L̂ that couple UAV i (at z) with a neighbour at `p_j`: formation (if the pair
+/// has an offset θ_ij) and collision. Both depend on p_i − p_j only, so their derivatives in
+/// p_j are minus those in p_i (what a joint planner uses).
+pub fn add_pair_terms(pr: &NlpParams, p_j: &Vec3, theta: Option<&Vec3>, z: &StageVars, need: Need, m: &mut StageModel) {
+    if let Some(theta) = theta {
+        cost::formation::add(pr.weights.beta2, p_j, theta, z, need, m);
+    }
+    cost::collision::add(pr.xi_pr, p_j, &pr.penalty, z, need, m);
 }
 
 /// σ_k of the variable vector.
@@ -119,7 +135,7 @@ pub fn evaluate(inst: &Instance, x: &[f64], need: Need, ws: &mut Workspace) -> f
     let mut v = inst.state.v;
     let mut total = 0.0;
     for q in 0..n {
-        let k = ws.seg[q];
+        let k = ws.sens.segment(q);
         let a = sigma(x, k);
         let z = StageVars { p, v, a, omega };
         let mut stage = std::mem::take(&mut ws.stage);
@@ -148,10 +164,8 @@ pub fn evaluate(inst: &Instance, x: &[f64], need: Need, ws: &mut Workspace) -> f
 fn map_stage(ws: &mut Workspace, st: &StageModel, q: usize, k: usize, need: Need) {
     let (m, h) = (ws.segments, ws.h);
     let iw = 3 * m;
-    // Coefficients of σ_l in (p, v, a) at stage q; σ_l with l > k does not reach stage q.
-    let coef = |l: usize| -> [f64; 3] {
-        [ws.sp[q * m + l], ws.sv[q * m + l], if l == k { 1.0 } else { 0.0 }]
-    };
+    let sens = &ws.sens;
+    let coef = |l: usize| -> [f64; 3] { sens.coef(q, l) };
     let offs = [P, V, A];
     for l in 0..=k {
         let c = coef(l);
@@ -204,10 +218,14 @@ fn map_stage(ws: &mut Workspace, st: &StageModel, q: usize, k: usize, need: Need
 }
 
 /// The prediction (positions, velocities at N + 1 nodes, inputs of N stages) for σ.
-pub fn predict(inst: &Instance, x: &[f64]) -> crate::trajectory::Trajectory {
-    let hz = &inst.params.horizon;
-    let a = (0..hz.stages).map(|q| sigma(x, segment_of_stage(q, hz.stages, hz.segments))).collect();
-    crate::trajectory::Trajectory::rollout(inst.state.p, inst.state.v, a, inst.params.h())
+pub fn predict(inst: &Instance, x: &[f64]) -> Trajectory {
+    predict_segments(&inst.state, x, &inst.params.horizon)
+}
+
+/// The forward-Euler prediction from `state` of the segments σ_1…σ_M held in `sig[..3M]`.
+pub fn predict_segments(state: &UavState, sig: &[f64], hz: &Horizon) -> Trajectory {
+    let a = (0..hz.stages).map(|q| sigma(sig, segment_of_stage(q, hz.stages, hz.segments))).collect();
+    Trajectory::rollout(state.p, state.v, a, hz.horizon_s / hz.stages as f64)
 }
 
 #[cfg(test)]
