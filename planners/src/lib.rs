@@ -18,6 +18,7 @@ pub mod dnmpc;
 pub mod dynamics;
 pub mod error;
 pub mod geometry;
+pub mod luis_qp;
 pub mod nlp;
 pub mod obstacle;
 pub mod planner;

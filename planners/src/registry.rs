@@ -21,6 +21,7 @@ pub const PLANNERS: &[PlannerEntry] = &[
     crate::dnmpc::ENTRY,
     crate::apf::ENTRY,
     crate::cnmpc::ENTRY,
+    crate::luis_qp::ENTRY,
 ];
 
 /// The entry named `name`.

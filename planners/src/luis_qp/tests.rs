@@ -1,0 +1,124 @@
+use super::*;
+use crate::scenario::Bounds;
+use crate::testing;
+
+fn bounds() -> Bounds {
+    Bounds {
+        v_min: Vec3::repeat(-0.4),
+        v_max: Vec3::repeat(0.4),
+        a_min: Vec3::new(-0.5, -0.5, -0.1),
+        a_max: Vec3::new(0.5, 0.5, 0.1),
+    }
+}
+
+fn weights(q: f64) -> Weights {
+    Weights { q, r: 1.0, s: 10.0, relax_linear: 1e5, relax_quadratic: 1.0, relax_max: 0.35 }
+}
+
+/// The QP cost evaluated directly from the ZOH roll-out, independently of the matrices.
+fn direct_cost(d: &QpData<'_>, u: &[Vec3]) -> f64 {
+    let plan = ZohPlan { h: d.h, inputs: u.to_vec() };
+    let pk = *plan.positions(d.p0, d.v0).last().unwrap();
+    let w = d.weights;
+    let mut j = w.q * (pk - d.goal).norm_squared();
+    let mut prev = d.u_prev;
+    for uk in u {
+        j += w.r * uk.norm_squared() + w.s * (uk - prev).norm_squared();
+        prev = *uk;
+    }
+    j
+}
+
+fn data<'a>(b: &'a Bounds, goal: Vec3, seps: &'a [Separation]) -> QpData<'a> {
+    QpData {
+        h: 0.2,
+        steps: 15,
+        p0: Vec3::new(0.0, 0.0, 1.0),
+        v0: Vec3::new(0.0, 0.05, 0.0),
+        u_prev: Vec3::new(0.0, 0.01, 0.0),
+        goal,
+        bounds: b,
+        separations: seps,
+        weights: weights(1000.0),
+    }
+}
+
+#[test]
+fn qp_without_active_bounds_is_the_unconstrained_minimiser() {
+    // A goal 2 cm away: no bound is active, so the solution must be stationary for the cost
+    // written directly from the roll-out.
+    let b = bounds();
+    let d = data(&b, Vec3::new(0.02, 0.01, 1.005), &[]);
+    let sol = solve_qp(&d).unwrap();
+    assert!(sol.full_accuracy);
+    let f0 = direct_cost(&d, &sol.inputs);
+    let e = 1e-6;
+    let mut gmax: f64 = 0.0;
+    for l in 0..15 {
+        for ax in 0..3 {
+            let (mut up, mut um) = (sol.inputs.clone(), sol.inputs.clone());
+            up[l][ax] += e;
+            um[l][ax] -= e;
+            gmax = gmax.max(((direct_cost(&d, &up) - direct_cost(&d, &um)) / (2.0 * e)).abs());
+        }
+    }
+    // Gradient ≈ 0 relative to its size at hover (Clarabel's tolerances are ~1e-8).
+    let hover = vec![Vec3::zeros(); 15];
+    let mut g_hover: f64 = 0.0;
+    for ax in 0..3 {
+        let mut up = hover.clone();
+        up[14][ax] += e;
+        g_hover = g_hover.max(((direct_cost(&d, &up) - direct_cost(&d, &hover)) / e).abs());
+    }
+    assert!(gmax <= 1e-5 * g_hover.max(1.0), "stationarity {gmax:.2e} vs {g_hover:.2e}");
+    assert!(f0 < direct_cost(&d, &hover));
+}
+
+#[test]
+fn qp_drives_to_a_far_goal_inside_the_boxes() {
+    let b = bounds();
+    let d = data(&b, Vec3::new(3.0, 0.0, 1.0), &[]);
+    let sol = solve_qp(&d).unwrap();
+    let tol = 1e-6;
+    assert!(sol.inputs.iter().all(|u| (0..3).all(|k| u[k] <= b.a_max[k] + tol && u[k] >= b.a_min[k] - tol)));
+    let mut v = d.v0;
+    for u in &sol.inputs {
+        v += u * d.h;
+        assert!(v.amax() <= 0.4 + tol, "{v:?}");
+    }
+    // Full acceleration towards the goal first, and closer at the end than hovering.
+    assert!((sol.inputs[0].x - 0.5).abs() < 1e-4, "{:?}", sol.inputs[0]);
+    let end = *ZohPlan { h: 0.2, inputs: sol.inputs.clone() }.positions(d.p0, d.v0).last().unwrap();
+    assert!((end - d.goal).norm() < (d.p0 + d.v0 * 3.0 - d.goal).norm() - 0.5);
+}
+
+#[test]
+fn qp_keeps_an_on_demand_separation() {
+    // A neighbour parked 0.3 m ahead on the way to the goal.
+    let b = bounds();
+    let own: Vec<Vec3> = (0..=15).map(|k| Vec3::new(0.0, 0.05 * 0.2 * k as f64, 1.0)).collect();
+    let nb: Vec<Vec3> = vec![Vec3::new(0.0, 0.3, 1.0); 16];
+    let seps = neighbour_separations(&own, &[nb.clone()], 2.0, 0.35);
+    assert!(!seps.is_empty());
+    let d = data(&b, Vec3::new(0.0, 2.0, 1.0), &seps);
+    let sol = solve_qp(&d).unwrap();
+    let pos = ZohPlan { h: 0.2, inputs: sol.inputs.clone() }.positions(d.p0, d.v0);
+    let s = seps[0];
+    let eps = sol.relaxations[0];
+    assert!(eps <= 1e-7 && eps >= -0.35 - 1e-7, "{eps}");
+    assert!(s.normal.dot(&pos[s.k]) - eps >= s.bound - 1e-6);
+}
+
+#[test]
+fn closed_loop_without_obstacles_reaches_the_targets() {
+    let mut s = testing::scenario("paper_3uav.toml");
+    s.obstacles.clear();
+    let mut p = LuisQp::new(&s, LuisQpParams::default()).unwrap();
+    let f = testing::fly(&s, &mut p);
+    assert!(f.reached, "{f:?}");
+    assert!(f.min_separation >= s.safety.xi_pr - 0.05, "{f:?}");
+    assert_eq!(f.failed, 0, "{f:?}");
+    let c = p.complexity();
+    assert_eq!(c.decision_vars, 45);
+    assert_eq!(c.constraints, 180);
+}
