@@ -7,10 +7,13 @@ use serde::{Deserialize, Serialize};
 /// The gains of [`super::command`]. Every field has a default; unknown fields are rejected.
 ///
 /// Defaults: the attraction is a critically damped PD law (k_v = 2·√k_p) with a 1 s time
-/// constant, slow enough that the acceleration box rarely clips it near the target; the
-/// repulsions start 0.3 m beyond the safety distances and saturate the acceleration box at about
-/// 0.1 m of clearance, so a UAV at the velocity limit (0.4 m/s) can still brake (0.4²/(2·0.5)
-/// = 0.16 m) before the safety distance.
+/// constant, its norm capped at the horizontal acceleration limit (0.5 m/s²). The obstacle
+/// repulsion starts 0.3 m beyond the safety radius and exceeds the capped attraction at about
+/// 0.16 m of clearance, the braking distance from the velocity limit (0.4²/(2·0.5) m). Two UAVs
+/// can close at 0.8 m/s, braking together at 1 m/s² over 0.32 m: the neighbour repulsion starts
+/// 0.5 m beyond ξ_pr and is stronger. On the paper scenario these gains keep ≥ 0.38 m between
+/// UAVs and ≥ 0.488 m from the obstacle axes, but the swarm stalls in front of the obstacles
+/// (the local minima of potential fields).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct ApfParams {
@@ -18,6 +21,10 @@ pub struct ApfParams {
     pub k_p: f64,
     /// k_v, 1/s: attraction on the velocity error v_tgt − v.
     pub k_v: f64,
+    /// Largest norm of the attraction, m/s². Far from the target the PD term grows with the
+    /// distance; unsaturated it would drown the (bounded-range) repulsions before the box
+    /// clips the sum, and a UAV would fly through a safety radius.
+    pub max_attraction: f64,
     /// k_obs, m²/s²: obstacle repulsion k_obs·(1/ρ − 1/ρ₀), ρ the horizontal clearance beyond the
     /// safety radius.
     pub obstacle_gain: f64,
@@ -37,10 +44,11 @@ impl Default for ApfParams {
         Self {
             k_p: 1.0,
             k_v: 2.0,
+            max_attraction: 0.5,
             obstacle_gain: 0.2,
             obstacle_influence_m: 0.3,
-            neighbour_gain: 0.2,
-            neighbour_influence_m: 0.3,
+            neighbour_gain: 0.3,
+            neighbour_influence_m: 0.5,
             min_clearance_m: 1e-3,
         }
     }
@@ -52,6 +60,7 @@ impl ApfParams {
         let f = |name: &str| format!("{prefix}{name}");
         non_negative(&f("k_p"), self.k_p)?;
         non_negative(&f("k_v"), self.k_v)?;
+        non_negative(&f("max_attraction"), self.max_attraction)?;
         non_negative(&f("obstacle_gain"), self.obstacle_gain)?;
         positive(&f("obstacle_influence_m"), self.obstacle_influence_m)?;
         non_negative(&f("neighbour_gain"), self.neighbour_gain)?;
