@@ -59,12 +59,12 @@ pub fn neighbour_separations(own: &[Vec3], neighbours: &[Vec<Vec3>], c: f64, r_m
 /// The first step k ∈ 1…K where `own[k]` is inside an obstacle's safety radius (the axis at
 /// its constant-velocity prediction for k·h), and the tangent constraints at that step.
 pub fn obstacle_separations(own: &[Vec3], obstacles: &[ObstacleSnapshot], h: f64) -> Vec<Separation> {
-    for k in 1..own.len() {
+    for (k, pk) in own.iter().enumerate().skip(1) {
         let out: Vec<Separation> = obstacles
             .iter()
             .filter_map(|o| {
                 let c = o.center_after(k as f64 * h);
-                let (dx, dy) = (own[k].x - c[0], own[k].y - c[1]);
+                let (dx, dy) = (pk.x - c[0], pk.y - c[1]);
                 let d = dx.hypot(dy);
                 (d < o.radius).then(|| {
                     let n = if d > 1e-9 { Vec3::new(dx / d, dy / d, 0.0) } else { Vec3::x() };
@@ -88,7 +88,7 @@ mod tests {
         let own: Vec<Vec3> = (0..5).map(|k| Vec3::new(0.0, 0.1 * k as f64, 1.0)).collect();
         // A neighbour 0.3 m ahead-right at every step but closing in: first below 0.35 at k = 2.
         let nb: Vec<Vec3> = (0..5).map(|k| own[k] + Vec3::new(0.5 - 0.1 * k as f64, 0.0, 0.0)).collect();
-        let s = neighbour_separations(&own, &[nb.clone()], 2.0, 0.35);
+        let s = neighbour_separations(&own, std::slice::from_ref(&nb), 2.0, 0.35);
         assert_eq!(s.len(), 1);
         assert_eq!(s[0].k, 2);
         // At the linearization point the constraint reads ξ̄ ≥ r_min (+ε).

@@ -98,14 +98,14 @@ fn qp_keeps_an_on_demand_separation() {
     let b = bounds();
     let own: Vec<Vec3> = (0..=15).map(|k| Vec3::new(0.0, 0.05 * 0.2 * k as f64, 1.0)).collect();
     let nb: Vec<Vec3> = vec![Vec3::new(0.0, 0.3, 1.0); 16];
-    let seps = neighbour_separations(&own, &[nb.clone()], 2.0, 0.35);
+    let seps = neighbour_separations(&own, std::slice::from_ref(&nb), 2.0, 0.35);
     assert!(!seps.is_empty());
     let d = data(&b, Vec3::new(0.0, 2.0, 1.0), &seps);
     let sol = solve_qp(&d).unwrap();
     let pos = ZohPlan { h: 0.2, inputs: sol.inputs.clone() }.positions(d.p0, d.v0);
     let s = seps[0];
     let eps = sol.relaxations[0];
-    assert!(eps <= 1e-7 && eps >= -0.35 - 1e-7, "{eps}");
+    assert!((-0.35 - 1e-7..=1e-7).contains(&eps), "{eps}");
     assert!(s.normal.dot(&pos[s.k]) - eps >= s.bound - 1e-6);
 }
 
