@@ -10,7 +10,9 @@
 //! Sign conventions follow `../shared/paper/ERRATA.md`; each reconstructed formula is a named
 //! function in [`cost`] whose doc comment quotes the reading it implements.
 
+pub mod apf;
 pub mod attitude;
+pub mod cnmpc;
 pub mod cost;
 pub mod dnmpc;
 pub mod dynamics;
@@ -19,12 +21,15 @@ pub mod exact_len;
 pub mod geometry;
 pub mod ipopt;
 pub mod luis_nlp;
+pub mod luis_qp;
 pub mod nlp;
 pub mod obstacle;
 pub mod planner;
 pub mod registry;
 pub mod scenario;
 pub mod solver;
+#[cfg(test)]
+pub(crate) mod testing;
 pub mod trajectory;
 
 pub use error::{FieldError, InputError};

@@ -20,6 +20,9 @@ pub struct PlannerEntry {
 pub const PLANNERS: &[PlannerEntry] = &[
     crate::dnmpc::ENTRY,
     crate::luis_nlp::ENTRY,
+    crate::apf::ENTRY,
+    crate::cnmpc::ENTRY,
+    crate::luis_qp::ENTRY,
 ];
 
 /// The entry named `name`.

@@ -8,13 +8,14 @@
 
 mod warm_start;
 
+use crate::apf::{self, ApfParams, Envelope};
 use crate::error::FieldError;
-use crate::ipopt::{Ipopt, IpoptSettings};
+use crate::ipopt::IpoptSettings;
 use crate::nlp::{solve_instance, Instance, NeighbourPrediction, NlpParams, Workspace};
 use crate::planner::{Complexity, Observation, Planner, SolveStatus, UavPlan, UavState};
 use crate::registry::{parse_params, PlannerEntry};
 use crate::scenario::{FormationOffsets, Scenario};
-use crate::solver::{Backend, Native, Outcome, Settings};
+use crate::solver::{Backend, BackendKind, Outcome, Settings};
 use serde::{Deserialize, Serialize};
 use std::time::Instant;
 
@@ -38,17 +39,6 @@ pub enum UpdateOrder {
     GaussSeidel,
 }
 
-/// Which solver each UAV's NLP goes to (the same objective and gradient code either way).
-#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize, Deserialize)]
-#[serde(rename_all = "snake_case")]
-pub enum BackendKind {
-    /// Projected Newton in log-ω ([`Native`]), configured by `solver`.
-    #[default]
-    Native,
-    /// Ipopt with an L-BFGS Hessian ([`Ipopt`]), configured by `ipopt`.
-    Ipopt,
-}
-
 /// Parameters of the `dnmpc` planner in an experiment file.
 #[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
@@ -60,15 +50,14 @@ pub struct DnmpcParams {
     pub solver: Settings,
     /// Settings of the Ipopt backend.
     pub ipopt: IpoptSettings,
+    /// Gains of the APF law applied when a UAV's solve fails at a step (Remark 4).
+    pub backup: ApfParams,
 }
 
 impl DnmpcParams {
     /// A fresh backend of the selected kind for NLPs of `dim` variables.
     fn backend(&self, dim: usize) -> Box<dyn Backend> {
-        match self.backend {
-            BackendKind::Native => Box::new(Native::new(dim, self.solver)),
-            BackendKind::Ipopt => Box::new(Ipopt::new(self.ipopt)),
-        }
+        self.backend.build(dim, self.solver, self.ipopt)
     }
 }
 
@@ -88,6 +77,7 @@ pub struct Dnmpc {
     formation: FormationOffsets,
     agents: Vec<Agent>,
     n_obstacles: usize,
+    envelope: Envelope,
     last_instances: Vec<Instance>,
 }
 
@@ -110,6 +100,7 @@ impl Dnmpc {
             formation: s.formation_offsets(),
             agents,
             n_obstacles: s.obstacles.len(),
+            envelope: Envelope::from_scenario(s),
             last_instances: Vec::new(),
         })
     }
@@ -158,11 +149,22 @@ impl Planner for Dnmpc {
             let start = Instant::now();
             let sol = solve_instance(&inst, &mut agent.workspace, agent.backend.as_mut());
             let solve_time_s = start.elapsed().as_secs_f64();
+            let failed = matches!(sol.report.outcome, Outcome::NonFinite | Outcome::Failed)
+                || !sol.x.iter().all(|x| x.is_finite())
+                || !sol.objective.is_finite();
+            if failed {
+                // Remark 4: a failed solve falls back to the artificial potential field; the
+                // next step starts cold.
+                agent.last = None;
+                let (input, prediction) = apf::backup(obs, i, &agent.target, &self.envelope, &self.nlp.horizon, &self.params.backup);
+                plans.push(UavPlan { input, prediction, solve_time_s, iterations: sol.report.iterations, status: SolveStatus::Failed, objective: sol.objective });
+                instances.push(inst);
+                continue;
+            }
             let status = match sol.report.outcome {
                 Outcome::Converged => SolveStatus::Converged,
                 Outcome::MaxIterations => SolveStatus::MaxIterations,
-                Outcome::Stalled => SolveStatus::Stalled,
-                Outcome::NonFinite | Outcome::Failed => SolveStatus::Failed,
+                _ => SolveStatus::Stalled,
             };
             agent.last = Some(sol.x.clone());
             plans.push(UavPlan {

@@ -1,0 +1,20 @@
+//! Parameters of the `cnmpc` planner in an experiment file.
+
+use crate::apf::ApfParams;
+use crate::ipopt::IpoptSettings;
+use crate::solver::{BackendKind, Settings};
+use serde::{Deserialize, Serialize};
+
+/// Every field has a default; unknown fields are rejected.
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct CnmpcParams {
+    /// Which solver backend solves the joint NLP: `native` (default) or `ipopt`.
+    pub backend: BackendKind,
+    /// Stopping rules of the native solver.
+    pub solver: Settings,
+    /// Settings of the Ipopt backend.
+    pub ipopt: IpoptSettings,
+    /// Gains of the APF law applied when the joint solve fails at a step (Remark 4).
+    pub backup: ApfParams,
+}
