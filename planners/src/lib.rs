@@ -5,7 +5,7 @@
 //! the stage cost and exact-penalty terms of Cui, Zeng & Li (Drones 2026) ([`cost`]), the
 //! per-UAV nonlinear program ([`nlp`]) and its native solver ([`solver`]), the [`Planner`]
 //! trait through which the closed-loop runner drives any planner, the planners themselves
-//! ([`dnmpc`], …) and the one [`registry`] that names them.
+//! ([`dnmpc`], [`hybrid_astar`], …) and the one [`registry`] that names them.
 //!
 //! Sign conventions follow `../shared/paper/ERRATA.md`; each reconstructed formula is a named
 //! function in [`cost`] whose doc comment quotes the reading it implements.
@@ -16,6 +16,7 @@ pub mod dnmpc;
 pub mod dynamics;
 pub mod error;
 pub mod geometry;
+pub mod hybrid_astar;
 pub mod nlp;
 pub mod obstacle;
 pub mod planner;

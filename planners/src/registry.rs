@@ -19,6 +19,7 @@ pub struct PlannerEntry {
 /// Every planner swarmbench knows.
 pub const PLANNERS: &[PlannerEntry] = &[
     crate::dnmpc::ENTRY,
+    crate::hybrid_astar::ENTRY,
 ];
 
 /// The entry named `name`.
