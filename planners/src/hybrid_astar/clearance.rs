@@ -141,6 +141,9 @@ impl<'a> Clearance<'a> {
     /// cruise speed it approaches). This keeps the check exact to `step` while sampling open
     /// space sparsely.
     pub fn arc_free(&self, arc: &Arc, s0: f64, profile: &SpeedProfile) -> bool {
+        if !arc.length.is_finite() {
+            return false;
+        }
         if arc.length <= 0.0 {
             return true;
         }

@@ -289,3 +289,4 @@ fn closed_loop_on_the_paper_scenario_reaches_the_targets_safely() {
     assert!(f.mean_solve_s < 0.05 && f.max_solve_s.is_finite(), "{f:?}");
 }
 
+
