@@ -5,7 +5,7 @@
 //! the stage cost and exact-penalty terms of Cui, Zeng & Li (Drones 2026) ([`cost`]), the
 //! per-UAV nonlinear program ([`nlp`]) and its native solver ([`solver`]), the [`Planner`]
 //! trait through which the closed-loop runner drives any planner, the planners themselves
-//! ([`dnmpc`], …) and the one [`registry`] that names them.
+//! ([`dnmpc`], [`hybrid_astar`], …) and the one [`registry`] that names them.
 //!
 //! Sign conventions follow `../shared/paper/ERRATA.md`; each reconstructed formula is a named
 //! function in [`cost`] whose doc comment quotes the reading it implements.
@@ -22,6 +22,7 @@ pub mod geometry;
 pub mod ipopt;
 pub mod luis_nlp;
 pub mod luis_qp;
+pub mod hybrid_astar;
 pub mod nlp;
 pub mod obstacle;
 pub mod planner;

@@ -23,6 +23,7 @@ pub const PLANNERS: &[PlannerEntry] = &[
     crate::apf::ENTRY,
     crate::cnmpc::ENTRY,
     crate::luis_qp::ENTRY,
+    crate::hybrid_astar::ENTRY,
 ];
 
 /// The entry named `name`.
