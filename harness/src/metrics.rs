@@ -19,6 +19,8 @@ pub struct Summary {
     pub avg_trajectory_cost: f64,
     /// Σ_k J_i(t_k)·Δ, averaged over UAVs.
     pub accumulated_trajectory_cost: f64,
+    /// Mean of J_i(t) with the z components dropped.
+    pub avg_planar_trajectory_cost: f64,
     pub avg_step_time_s: f64,
     pub median_step_time_s: f64,
     pub max_step_time_s: f64,
@@ -121,6 +123,7 @@ pub fn summarize(run: &RunRecord, scenario: &Scenario) -> Summary {
         steps: run.steps,
         avg_trajectory_cost: mean(recs.iter().map(|r| r.trajectory_cost)),
         accumulated_trajectory_cost: recs.iter().map(|r| r.trajectory_cost * dt).sum::<f64>() / run.n_uavs as f64,
+        avg_planar_trajectory_cost: mean(recs.iter().map(|r| r.planar_trajectory_cost)),
         avg_step_time_s: mean(times.iter().copied()),
         median_step_time_s: median(&times),
         max_step_time_s: times.last().copied().unwrap_or(f64::NAN),
@@ -169,6 +172,7 @@ impl Summary {
             i("steps", self.steps),
             f("avg_trajectory_cost", self.avg_trajectory_cost),
             f("accumulated_trajectory_cost", self.accumulated_trajectory_cost),
+            f("avg_planar_trajectory_cost", self.avg_planar_trajectory_cost),
             f("avg_step_time_s", self.avg_step_time_s),
             f("median_step_time_s", self.median_step_time_s),
             f("max_step_time_s", self.max_step_time_s),
@@ -221,6 +225,7 @@ pub fn step_rows(run: &RunRecord) -> Vec<Row> {
                 ("status".into(), Cell::Str(r.status.as_str().into())),
                 f("objective", r.objective),
                 f("trajectory_cost", r.trajectory_cost),
+                f("planar_trajectory_cost", r.planar_trajectory_cost),
                 f("j_tgt", r.parts.target),
                 f("j_form", r.parts.formation),
                 f("j_ctrl", r.parts.control),

@@ -25,6 +25,8 @@ pub struct StepRecord {
     pub objective: f64,
     /// J_i(t) = h·Σ_q L(τ_q) of the plan made at this step, against the broadcasts the UAV saw.
     pub trajectory_cost: f64,
+    /// J_i(t) with the z components dropped (the paper's planar trajectory cost).
+    pub planar_trajectory_cost: f64,
     /// The unweighted parts of J_i(t).
     pub parts: CostParts,
     /// Horizontal distance to every obstacle's axis, in obstacle order.

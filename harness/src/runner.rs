@@ -69,7 +69,8 @@ pub fn run(
             let finite = plan.input.iter().all(|x| x.is_finite());
             let input = if finite { clamp_box(&plan.input, &b.a_min, &b.a_max) } else { Vec3::zeros() };
             let (phi_c, theta_c) = reference_attitude(&input, veh.mass_kg, veh.yaw_rad, veh.gravity_m_s2);
-            let parts = plan_cost_parts(&plan.prediction, i, scenario, &formation, &neighbours[i]);
+            let parts = plan_cost_parts(&plan.prediction, i, scenario, &formation, &neighbours[i], false);
+            let planar = plan_cost_parts(&plan.prediction, i, scenario, &formation, &neighbours[i], true);
             records.push(StepRecord {
                 step,
                 time_s: t,
@@ -84,6 +85,7 @@ pub fn run(
                 status: plan.status,
                 objective: plan.objective,
                 trajectory_cost: parts.weighted(&scenario.weights),
+                planar_trajectory_cost: planar.weighted(&scenario.weights),
                 parts,
                 obstacle_distances: snaps.iter().map(|o| horizontal_distance(&states[i].p, &o.center)).collect(),
                 neighbour_distances: (0..n).filter(|&j| j != i).map(|j| (states[i].p - states[j].p).norm()).collect(),
@@ -117,20 +119,32 @@ pub fn run(
 use planners::Vec3;
 
 /// The unweighted parts of J_i(t) = h·Σ_q L(τ_q) of UAV i's plan, with the neighbours'
-/// positions taken from the broadcasts it saw at this step (ERRATA, metrics).
+/// positions taken from the broadcasts it saw at this step (ERRATA, metrics). With `planar`,
+/// the z components of positions, velocities, inputs and offsets are dropped (the paper's
+/// "planar trajectory cost" of the Hybrid A* comparison).
 pub fn plan_cost_parts(
     plan: &Trajectory,
     i: usize,
     scenario: &Scenario,
     formation: &planners::scenario::FormationOffsets,
     neighbours: &[NeighbourInfo],
+    planar: bool,
 ) -> CostParts {
     let u = &scenario.uavs[i];
-    let nb: Vec<(&[Vec3], Vec3)> = neighbours
+    let flat = |v: &Vec3| if planar { Vec3::new(v.x, v.y, 0.0) } else { *v };
+    let flatten = |t: &Trajectory| Trajectory {
+        h: t.h,
+        p: t.p.iter().map(flat).collect(),
+        v: t.v.iter().map(flat).collect(),
+        a: t.a.iter().map(flat).collect(),
+    };
+    let plan = flatten(plan);
+    let nb_traj: Vec<(Vec<Vec3>, Vec3)> = neighbours
         .iter()
-        .filter_map(|nb| formation.get(i, nb.id).map(|t| (&nb.trajectory.p[..], t)))
+        .filter_map(|nb| formation.get(i, nb.id).map(|t| (nb.trajectory.p.iter().map(flat).collect(), flat(&t))))
         .collect();
-    horizon_parts(plan, &u.target_position, &u.target_velocity, &nb)
+    let nb: Vec<(&[Vec3], Vec3)> = nb_traj.iter().map(|(p, t)| (&p[..], *t)).collect();
+    horizon_parts(&plan, &flat(&u.target_position), &flat(&u.target_velocity), &nb)
 }
 
 fn check_plans(plans: &[UavPlan], n: usize, stages: usize, label: &str) -> Result<()> {
