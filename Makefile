@@ -27,6 +27,7 @@ build: deps
 reproduce: build
 	@set -e; start=$$(date +%s); \
 	for e in $(EXPERIMENTS); do echo "== $$e"; $(BIN) run $$e --out results; done; \
+	$(BIN) report --experiments experiments --results results; \
 	echo "make reproduce: $$(( $$(date +%s) - start )) s of experiments"
 
 test: deps

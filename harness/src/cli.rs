@@ -35,6 +35,13 @@ enum Command {
         #[arg(long, default_value = "experiments")]
         experiments: PathBuf,
     },
+    /// Regenerate results/REPORT.md from the results folders.
+    Report {
+        #[arg(long, default_value = "experiments")]
+        experiments: PathBuf,
+        #[arg(long, default_value = "results")]
+        results: PathBuf,
+    },
     /// Solve one UAV's NLP from a JSON instance and print the result as JSON.
     Solve {
         #[arg(long)]
@@ -99,6 +106,11 @@ fn dispatch(cmd: Command) -> Result<()> {
                     Err(err) => println!("  {:<24} (invalid: {err})", f.display()),
                 }
             }
+            Ok(())
+        }
+        Command::Report { experiments, results } => {
+            crate::report::write_report(&experiments, &results)?;
+            println!("wrote {}", results.join("REPORT.md").display());
             Ok(())
         }
         Command::Solve { instance } => {

@@ -16,5 +16,6 @@ pub mod metrics;
 pub mod output;
 pub mod plant;
 pub mod records;
+pub mod report;
 pub mod runner;
 pub mod tables;

@@ -74,6 +74,9 @@ pub fn fmt_num(x: f64) -> String {
         return "0".into();
     }
     let a = x.abs();
+    if x.fract() == 0.0 && a < 1e6 {
+        return format!("{x:.0}");
+    }
     if !(1e-3..1e6).contains(&a) {
         format!("{x:.3e}")
     } else {

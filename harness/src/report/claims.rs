@@ -1,0 +1,296 @@
+//! For each experiment: what the paper reports, and whether our data support it — every
+//! sentence is computed from the experiment's summary table, none is written by hand.
+
+use super::data::{list, non_decreasing, non_increasing, yes, SummaryTable};
+use crate::tables::fmt_num;
+
+/// What the report says about one experiment.
+#[derive(Debug, Default)]
+pub struct Verdict {
+    /// The paper's figure or numbers, in words.
+    pub paper: String,
+    /// Markdown tables comparing our numbers with the paper's.
+    pub comparison: String,
+    /// One sentence per claim, ending in the measured numbers.
+    pub claims: Vec<String>,
+}
+
+/// The verdict for experiment `name`; `others` gives access to other experiments' summaries.
+pub fn verdict(name: &str, t: &SummaryTable, others: &dyn Fn(&str) -> Option<SummaryTable>) -> Verdict {
+    match name {
+        "paper_3uav" => paper_3uav(t),
+        "sweep_m" => sweep_m(t),
+        "sweep_beta2" => sweep_beta2(t),
+        "disturbance" => disturbance(t),
+        "moving_obstacle" => moving_obstacle(t),
+        "comm_delay" => comm_delay(t),
+        "five_uav_line" => five_uav_line(t, others("paper_3uav").as_ref()),
+        "packet_loss" => packet_loss(t),
+        "table2" => table2(t),
+        "hybrid_astar_planar" => hybrid_astar(t),
+        _ => Verdict { paper: "(beyond the paper)".into(), ..Verdict::default() },
+    }
+}
+
+fn row_table(rows: &[(&str, String, String)]) -> String {
+    let mut s = String::from("| metric | swarmbench | paper |\n|---|---|---|\n");
+    for (m, ours, paper) in rows {
+        s += &format!("| {m} | {ours} | {paper} |\n");
+    }
+    s
+}
+
+fn first(t: &SummaryTable, col: &str) -> f64 {
+    t.f64s(col).first().copied().unwrap_or(f64::NAN)
+}
+
+fn all_reached(t: &SummaryTable) -> bool {
+    t.strs("reached").iter().all(|r| r == "true")
+}
+
+fn paper_3uav(t: &SummaryTable) -> Verdict {
+    let g = |c| first(t, c);
+    let comparison = row_table(&[
+        ("reached", t.strs("reached").first().cloned().unwrap_or_default(), "true".into()),
+        ("avg trajectory cost", fmt_num(g("avg_trajectory_cost")), "1.5411".into()),
+        ("min obstacle distance", fmt_num(g("min_obstacle_distance")), "0.5".into()),
+        ("min inter-UAV distance", fmt_num(g("min_inter_uav_distance")), "0.51".into()),
+        ("RMS formation error", fmt_num(g("rms_formation_error")), "0.2292".into()),
+        ("control effort", fmt_num(g("control_effort")), "1.27".into()),
+        ("per-UAV step time, mean (s)", fmt_num(g("avg_step_time_s")), "0.0441 (MATLAB)".into()),
+    ]);
+    Verdict {
+        paper: "Figs. 3–7: the swarm avoids all obstacles, keeps ξ_pr, reaches the targets in formation; min obstacle 0.5, min inter-UAV 0.51, RMS formation error 0.2292, control effort 1.27, average trajectory cost 1.5411.".into(),
+        comparison,
+        claims: vec![
+            format!("All UAVs reach their targets: {} (t = {} s).", yes(all_reached(t)), fmt_num(g("t_final_s"))),
+            format!(
+                "Inter-UAV separation ≥ ξ_pr = 0.35 throughout: {} (min {}).",
+                yes(g("min_inter_uav_distance") >= 0.35),
+                fmt_num(g("min_inter_uav_distance"))
+            ),
+            format!(
+                "Obstacle safety radius 0.5 kept: {} (min {}; the soft penalty lets UAVs graze it, ERRATA expects 0.47–0.49).",
+                yes(g("min_obstacle_distance") >= 0.5),
+                fmt_num(g("min_obstacle_distance"))
+            ),
+            format!(
+                "Average trajectory cost within 10 % of the paper's 1.5411: {} ({}, {:+.1} %).",
+                yes((g("avg_trajectory_cost") / 1.5411 - 1.0).abs() <= 0.1),
+                fmt_num(g("avg_trajectory_cost")),
+                100.0 * (g("avg_trajectory_cost") / 1.5411 - 1.0)
+            ),
+        ],
+    }
+}
+
+fn sweep_m(t: &SummaryTable) -> Verdict {
+    let m = t.f64s("segments");
+    let avg = t.f64s("avg_trajectory_cost");
+    let acc = t.f64s("accumulated_trajectory_cost");
+    let time = t.f64s("avg_step_time_s");
+    let saturates = acc.len() >= 4 && {
+        // Improvement from the 4th value on is under a third of the improvement before it.
+        let k = m.iter().position(|x| *x >= 4.0).unwrap_or(2);
+        let before = acc[0] - acc[k];
+        let after = acc[k] - acc[acc.len() - 1];
+        before > 0.0 && after < before / 3.0
+    };
+    Verdict {
+        paper: "Fig. 8: increasing M reduces the average trajectory cost, with the improvement saturating; the average computation time increases with M.".into(),
+        comparison: String::new(),
+        claims: vec![
+            format!("Average computation time increases with M: {} (M = {} → {} s).", yes(non_decreasing(&time, 0.05)), list(&m), list(&time)),
+            format!("Accumulated trajectory cost Σ_k J·Δ falls with M: {} ({}).", yes(non_increasing(&acc, 0.01)), list(&acc)),
+            format!("… and saturates after M ≈ 4: {}.", yes(saturates)),
+            format!(
+                "Mean per-step trajectory cost falls with M: {} ({}) — as the ERRATA predict, finer M flies faster, so fewer cheap steps near the targets are averaged.",
+                yes(non_increasing(&avg, 0.01)),
+                list(&avg)
+            ),
+        ],
+    }
+}
+
+fn sweep_beta2(t: &SummaryTable) -> Verdict {
+    let b = t.f64s("beta2");
+    let jf = t.f64s("j_form");
+    let jt = t.f64s("j_tgt");
+    Verdict {
+        paper: "Fig. 9: with β1 = 0.3, β3 = 0.01, raising β2 lowers the formation cost J_form and raises the target-reaching cost J_tgt.".into(),
+        comparison: String::new(),
+        claims: vec![
+            format!("J_form falls monotonically with β2: {} (β2 = {} → {}).", yes(non_increasing(&jf, 0.0)), list(&b), list(&jf)),
+            format!("J_tgt rises with β2: {} ({}).", yes(non_decreasing(&jt, 0.0)), list(&jt)),
+        ],
+    }
+}
+
+fn by_sweep(t: &SummaryTable, col: &str) -> Vec<(String, f64)> {
+    let keys = t.strs(col);
+    let v = t.f64s("avg_trajectory_cost");
+    keys.into_iter().zip(v).collect()
+}
+
+fn disturbance(t: &SummaryTable) -> Verdict {
+    let runs = by_sweep(t, "disturbance");
+    let base = runs.iter().find(|(k, _)| k == "none").map(|(_, v)| *v).unwrap_or(f64::NAN);
+    let rms = t.f64s("rms_formation_error");
+    let worst = runs.iter().map(|(_, v)| ((v / base) - 1.0).abs()).fold(0.0, f64::max);
+    Verdict {
+        paper: "Fig. 10: under sinusoidal (amplitude 1e-2) and Gaussian (variance 1e-6, ±3e-5) disturbances the trajectory costs still decrease and the formation errors converge close to zero.".into(),
+        comparison: String::new(),
+        claims: vec![
+            format!("Every disturbed run reaches the targets: {}.", yes(all_reached(t))),
+            format!(
+                "Average trajectory cost within 5 % of the undisturbed run: {} (largest change {:.2} %; {}).",
+                yes(worst <= 0.05),
+                100.0 * worst,
+                runs.iter().map(|(k, v)| format!("{k} {}", fmt_num(*v))).collect::<Vec<_>>().join(", ")
+            ),
+            format!("RMS formation errors: {}.", list(&rms)),
+        ],
+    }
+}
+
+fn moving_obstacle(t: &SummaryTable) -> Verdict {
+    let c = first(t, "min_obstacle_clearance");
+    Verdict {
+        paper: "Fig. 11: with a 0.15 m obstacle moving back and forth along x at 0.5 m/s, the swarm still avoids every obstacle and reaches the targets.".into(),
+        comparison: String::new(),
+        claims: vec![
+            format!("All UAVs reach their targets: {}.", yes(all_reached(t))),
+            format!(
+                "Every obstacle's safety radius kept, the moving one included (min distance − radius ≥ −0.03): {} (min clearance {} m).",
+                yes(c >= -0.03),
+                fmt_num(c)
+            ),
+            format!("Inter-UAV separation ≥ ξ_pr: {} (min {}).", yes(first(t, "min_inter_uav_distance") >= 0.35), fmt_num(first(t, "min_inter_uav_distance"))),
+        ],
+    }
+}
+
+fn comm_delay(t: &SummaryTable) -> Verdict {
+    let d = t.f64s("delay_s");
+    let c = t.f64s("avg_trajectory_cost");
+    let tf = t.f64s("t_final_s");
+    let i10 = d.iter().position(|x| (x - 0.010).abs() < 1e-9);
+    let longer = i10.map(|i| tf[i] > tf[0]).unwrap_or(false);
+    Verdict {
+        paper: "Figs. 13–14: with delays the UAVs still keep the constraints and reach the targets; the manoeuvre takes longer (10 ms delay) and the average trajectory cost grows with d_c.".into(),
+        comparison: String::new(),
+        claims: vec![
+            format!("All delayed runs reach the targets within ξ_pr: {}.", yes(all_reached(t) && t.f64s("min_inter_uav_distance").iter().all(|x| *x >= 0.35))),
+            format!("The 10 ms run takes longer than the delay-free one: {} ({} s vs {} s).", yes(longer), i10.map(|i| fmt_num(tf[i])).unwrap_or_default(), fmt_num(tf[0])),
+            format!("Average trajectory cost grows with d_c: {} (d_c = {} s → {}).", yes(non_decreasing(&c, 0.0)), list(&d), list(&c)),
+        ],
+    }
+}
+
+fn five_uav_line(t: &SummaryTable, three: Option<&SummaryTable>) -> Verdict {
+    let five = first(t, "avg_step_time_s");
+    let three_t = three.map(|s| first(s, "avg_step_time_s")).unwrap_or(f64::NAN);
+    Verdict {
+        paper: "Fig. 15: five UAVs reach a line formation; the average single-step time per UAV is 0.0385 s, not above the three-UAV case (0.0441 s).".into(),
+        comparison: row_table(&[
+            ("per-UAV step time, 5 UAVs (s)", fmt_num(five), "0.0385".into()),
+            ("per-UAV step time, 3 UAVs (s)", fmt_num(three_t), "0.0441".into()),
+        ]),
+        claims: vec![
+            format!("All five UAVs reach the line formation: {} (t = {} s, min separation {}).", yes(all_reached(t)), fmt_num(first(t, "t_final_s")), fmt_num(first(t, "min_inter_uav_distance"))),
+            format!(
+                "Per-UAV step time for five UAVs within 2× of three UAVs: {} (ratio {:.2}; the paper's is 0.87).",
+                yes(five / three_t <= 2.0),
+                five / three_t
+            ),
+        ],
+    }
+}
+
+fn packet_loss(t: &SummaryTable) -> Verdict {
+    let p = t.f64s("loss_probability");
+    let c = t.f64s("avg_trajectory_cost");
+    Verdict {
+        paper: "Beyond the paper (its stated future work): broadcasts lost with probability p.".into(),
+        comparison: String::new(),
+        claims: vec![
+            format!("Every run (all seeds) reaches the targets: {}.", yes(all_reached(t))),
+            format!("Min inter-UAV distance over all runs: {}.", fmt_num(t.f64s("min_inter_uav_distance").into_iter().fold(f64::INFINITY, f64::min))),
+            format!("Average trajectory cost per run (p = {}): {}.", list(&p), list(&c)),
+        ],
+    }
+}
+
+fn table2(t: &SummaryTable) -> Verdict {
+    let paper = [("dnmpc", 1.5411, 0.0441, "(4M + (N_obs + 3))^3"), ("cnmpc", 1.4926, 0.3761, "(12M + 3(N_obs + 3))^3"), ("luis_nlp", 1.2198, 0.4470, "(15N + 4N_nbr)^3")];
+    let dn_cost = t.value("dnmpc", "avg_trajectory_cost").unwrap_or(f64::NAN);
+    let dn_time = t.value("dnmpc", "avg_step_time_s").unwrap_or(f64::NAN);
+    let mut s = String::from("| planner | avg trajectory cost | ratio to DNMPC | paper | avg computation time (s) | ratio to DNMPC | paper (s) | complexity | paper's expression |\n|---|---|---|---|---|---|---|---|---|\n");
+    for label in t.strs("planner") {
+        let cost = t.value(&label, "avg_trajectory_cost").unwrap_or(f64::NAN);
+        let time = t.value(&label, "avg_step_time_s").unwrap_or(f64::NAN);
+        let cx = t.value(&label, "complexity").unwrap_or(f64::NAN);
+        let p = paper.iter().find(|p| p.0 == label);
+        s += &format!(
+            "| {label} | {} | {:.3} | {} | {} | {:.1} | {} | {} | {} |\n",
+            fmt_num(cost),
+            cost / dn_cost,
+            p.map(|p| p.1.to_string()).unwrap_or_else(|| "–".into()),
+            fmt_num(time),
+            time / dn_time,
+            p.map(|p| p.2.to_string()).unwrap_or_else(|| "–".into()),
+            fmt_num(cx),
+            p.map(|p| p.3).unwrap_or("–"),
+        );
+    }
+    let speedup = |l: &str| t.value(l, "avg_step_time_s").unwrap_or(f64::NAN) / dn_time;
+    let cn_cost = t.value("cnmpc", "avg_trajectory_cost").unwrap_or(f64::NAN);
+    Verdict {
+        paper: "Table 2: DNMPC 1.5411 / 0.0441 s, CNMPC 1.4926 / 0.3761 s, NMPC [22] 1.2198 / 0.4470 s (average trajectory cost / average computation time).".into(),
+        comparison: s,
+        claims: vec![
+            format!("CNMPC cost ≤ DNMPC cost: {} ({} vs {}).", yes(cn_cost <= dn_cost), fmt_num(cn_cost), fmt_num(dn_cost)),
+            format!("DNMPC (native) at least 5× faster per step than CNMPC: {} ({:.1}×).", yes(speedup("cnmpc") >= 5.0), speedup("cnmpc")),
+            format!("DNMPC (native) at least 5× faster per step than luis_nlp: {} ({:.1}×).", yes(speedup("luis_nlp") >= 5.0), speedup("luis_nlp")),
+            format!(
+                "luis_nlp has the lowest cost of the three NMPC methods (paper: 1.2198): {} ({}).",
+                yes(t.value("luis_nlp", "avg_trajectory_cost").unwrap_or(f64::NAN) <= cn_cost.min(dn_cost)),
+                fmt_num(t.value("luis_nlp", "avg_trajectory_cost").unwrap_or(f64::NAN))
+            ),
+            format!("Every planner reaches the targets: {}.", yes(all_reached(t))),
+        ],
+    }
+}
+
+fn hybrid_astar(t: &SummaryTable) -> Verdict {
+    let g = |l: &str, c: &str| t.value(l, c).unwrap_or(f64::NAN);
+    let comparison = format!(
+        "| planner | mean single-step time (s) | paper (s) | planar trajectory cost | paper |\n|---|---|---|---|---|\n| hybrid_astar | {} | 0.02077 | {} | 2.7984 |\n| dnmpc | {} | 0.04556 | {} | 1.5385 |\n",
+        fmt_num(g("hybrid_astar", "avg_step_time_s")),
+        fmt_num(g("hybrid_astar", "avg_planar_trajectory_cost")),
+        fmt_num(g("dnmpc", "avg_step_time_s")),
+        fmt_num(g("dnmpc", "avg_planar_trajectory_cost")),
+    );
+    Verdict {
+        paper: "Fig. 12: in the horizontal plane Hybrid A* is faster per step (0.02077 s vs 0.04556 s) but DNMPC's trajectory is cheaper (planar cost 1.5385 vs 2.7984); both are collision-free.".into(),
+        comparison,
+        claims: vec![
+            format!(
+                "Hybrid A* faster per step than DNMPC: {} ({} s vs {} s).",
+                yes(g("hybrid_astar", "avg_step_time_s") < g("dnmpc", "avg_step_time_s")),
+                fmt_num(g("hybrid_astar", "avg_step_time_s")),
+                fmt_num(g("dnmpc", "avg_step_time_s"))
+            ),
+            format!(
+                "DNMPC's planar trajectory cost lower: {} ({} vs {}).",
+                yes(g("dnmpc", "avg_planar_trajectory_cost") < g("hybrid_astar", "avg_planar_trajectory_cost")),
+                fmt_num(g("dnmpc", "avg_planar_trajectory_cost")),
+                fmt_num(g("hybrid_astar", "avg_planar_trajectory_cost"))
+            ),
+            format!(
+                "Both collision-free (obstacle radius 0.5 − 0.03, ξ_pr): {}.",
+                yes(["dnmpc", "hybrid_astar"].iter().all(|l| g(l, "min_obstacle_distance") >= 0.47 && g(l, "min_inter_uav_distance") >= 0.35))
+            ),
+        ],
+    }
+}
