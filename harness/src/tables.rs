@@ -140,6 +140,8 @@ mod tests {
         let csv = String::from_utf8(csv_bytes(&mut flat).unwrap()).unwrap();
         assert_eq!(csv.lines().next().unwrap(), "planner,x,n,ok");
         assert_eq!(csv.lines().nth(2).unwrap(), "p1,0.5,1,false");
-        assert!(markdown(&rows, &["planner", "x"]).contains("| p2 | 1.000 |"));
+        assert!(markdown(&rows, &["planner", "x"]).contains("| p2 | 1 |"));
+        assert!(markdown(&rows, &["planner", "x"]).contains("| p1 | 0.5000 |"));
+        assert_eq!(fmt_num(2.5e-5), "2.500e-5");
     }
 }
