@@ -1,0 +1,109 @@
+//! End-to-end checks of the experiment mechanisms on a shortened paper scenario: sweeps,
+//! moving obstacles, disturbances with seeds, and resuming.
+
+use harness::execute::{execute, ExecuteOptions, Outcome};
+use harness::experiment::Experiment;
+use harness::runner::{run, RunOptions};
+use planners::obstacle::Obstacle;
+use planners::{registry, Scenario};
+use std::path::{Path, PathBuf};
+
+const SCEN: &str = include_str!("../experiments/scenarios/paper_3uav.toml");
+
+/// The paper scenario capped at `cap` seconds, with `extra` appended.
+fn short(cap: f64, extra: &str) -> String {
+    format!("{}\n{extra}", SCEN.replacen("time_cap_s = 60.0", &format!("time_cap_s = {cap}"), 1))
+}
+
+fn write(dir: &Path, name: &str, text: &str) -> PathBuf {
+    let p = dir.join(name);
+    std::fs::write(&p, text).unwrap();
+    p
+}
+
+#[test]
+fn a_sweep_writes_one_row_per_value_with_the_value_column() {
+    let d = tempfile::tempdir().unwrap();
+    write(d.path(), "s.toml", &short(0.4, ""));
+    let e = write(d.path(), "e.toml", "name = \"sw\"\nscenario = \"s.toml\"\nseeds = [3, 4]\n[sweep]\nparameter = \"scenario.horizon.segments\"\nvalues = [1, 2, 5]\n[[planner]]\nkind = \"dnmpc\"\n");
+    let exp = Experiment::load(&e).unwrap();
+    let Outcome::Ran(rows) = execute(&exp, &ExecuteOptions { out: d.path().into(), ..Default::default() }).unwrap() else { panic!() };
+    assert_eq!(rows.len(), 6);
+    let csv = std::fs::read_to_string(d.path().join("sw/summary.csv")).unwrap();
+    let header: Vec<&str> = csv.lines().next().unwrap().split(',').collect();
+    assert_eq!(&header[..3], &["planner", "segments", "scenario"]);
+    let seg_seed: Vec<(String, String)> = csv
+        .lines()
+        .skip(1)
+        .map(|l| {
+            let c: Vec<&str> = l.split(',').collect();
+            (c[1].to_string(), c[header.iter().position(|h| *h == "seed").unwrap()].to_string())
+        })
+        .collect();
+    let want: Vec<(String, String)> = [("1.0", "3"), ("1.0", "4"), ("2.0", "3"), ("2.0", "4"), ("5.0", "3"), ("5.0", "4")].iter().map(|(a, b)| (a.to_string(), b.to_string())).collect();
+    assert_eq!(seg_seed, want);
+    // decision_vars follows the swept M: 3M + 1.
+    let dv: Vec<&str> = csv.lines().skip(1).map(|l| l.split(',').nth(header.iter().position(|h| *h == "decision_vars").unwrap()).unwrap()).collect();
+    assert_eq!(dv, vec!["4", "4", "7", "7", "16", "16"]);
+}
+
+#[test]
+fn the_moving_obstacle_is_where_it_should_be_and_distances_to_it_are_recorded() {
+    let extra = "[[obstacle]]\ncenter = [-1.5, 0.65]\nradius = 0.15\nmotion = { kind = \"back_and_forth\", to = [1.5, 0.65], speed_m_s = 0.5 }\n";
+    let s = Scenario::from_toml_str(Path::new("m.toml"), &short(0.8, extra)).unwrap();
+    let o = Obstacle::from_spec(&s.obstacles[6]);
+    // Out along +x for 6 s, back for 6 s: period 12 s.
+    for (t, x, vx) in [(0.0, -1.5, 0.5), (2.0, -0.5, 0.5), (6.0, 1.5, 0.5), (7.0, 1.0, -0.5), (12.0, -1.5, 0.5), (15.5, 0.25, 0.5)] {
+        let snap = o.snapshot(t);
+        assert!((snap.center[0] - x).abs() < 1e-12 && (snap.center[1] - 0.65).abs() < 1e-12, "t = {t}: {:?}", snap.center);
+        if t != 6.0 && t != 12.0 {
+            assert_eq!(snap.velocity[0], vx, "t = {t}");
+        }
+    }
+    let mut p = (registry::find("dnmpc").unwrap().build)(&s, &toml::Table::new()).unwrap();
+    let rec = run(&s, p.as_mut(), "dnmpc", &RunOptions::default(), &mut |_| {}).unwrap();
+    assert_eq!(rec.steps, 20);
+    for r in &rec.records {
+        let c = o.snapshot(r.time_s).center;
+        let d = (r.state.p.x - c[0]).hypot(r.state.p.y - c[1]);
+        assert_eq!(r.obstacle_distances.len(), 7);
+        assert!((r.obstacle_distances[6] - d).abs() < 1e-12);
+    }
+}
+
+fn fly(s: &Scenario, seed: u64) -> Vec<planners::Vec3> {
+    let mut p = (registry::find("dnmpc").unwrap().build)(s, &toml::Table::new()).unwrap();
+    let rec = run(s, p.as_mut(), "dnmpc", &RunOptions { seed, ..Default::default() }, &mut |_| {}).unwrap();
+    rec.final_states.iter().map(|x| x.p).collect()
+}
+
+#[test]
+fn disturbances_change_the_flight_and_the_seed_reproduces_it() {
+    let none = Scenario::from_toml_str(Path::new("a.toml"), &short(1.0, "")).unwrap();
+    let gauss = Scenario::from_toml_str(Path::new("g.toml"), &short(1.0, "[disturbance]\nkind = \"gaussian\"\nvariance = 1e-4\nclip = 0.03\naxes = [0, 1, 2]\n")).unwrap();
+    let sine = Scenario::from_toml_str(Path::new("s.toml"), &short(1.0, "[disturbance]\nkind = \"sinusoidal\"\namplitude = 1e-2\nfrequency_hz = 0.5\naxes = [0, 1]\n")).unwrap();
+    let base = fly(&none, 1);
+    assert_ne!(fly(&gauss, 1), base);
+    assert_ne!(fly(&sine, 1), base);
+    assert_eq!(fly(&gauss, 1), fly(&gauss, 1), "same seed, same flight");
+    assert_ne!(fly(&gauss, 1), fly(&gauss, 2));
+    assert_eq!(fly(&none, 1), fly(&none, 2), "without disturbance the seed is irrelevant");
+}
+
+#[test]
+fn resume_skips_finished_experiments_unless_forced() {
+    let d = tempfile::tempdir().unwrap();
+    write(d.path(), "s.toml", &short(0.2, ""));
+    let e = write(d.path(), "e.toml", "name = \"r\"\nscenario = \"s.toml\"\n[[planner]]\nkind = \"dnmpc\"\n");
+    let exp = Experiment::load(&e).unwrap();
+    let opts = ExecuteOptions { out: d.path().into(), ..Default::default() };
+    assert!(matches!(execute(&exp, &opts).unwrap(), Outcome::Ran(_)));
+    let stamp = std::fs::metadata(d.path().join("r/summary.csv")).unwrap().modified().unwrap();
+    assert!(matches!(execute(&exp, &opts).unwrap(), Outcome::UpToDate));
+    assert_eq!(std::fs::metadata(d.path().join("r/summary.csv")).unwrap().modified().unwrap(), stamp);
+    assert!(matches!(execute(&exp, &ExecuteOptions { force: true, ..opts.clone() }).unwrap(), Outcome::Ran(_)));
+    // A changed experiment file is not up to date.
+    write(d.path(), "e.toml", "name = \"r\"\nscenario = \"s.toml\"\nseed = 5\n[[planner]]\nkind = \"dnmpc\"\n");
+    let exp = Experiment::load(&e).unwrap();
+    assert!(matches!(execute(&exp, &opts).unwrap(), Outcome::Ran(_)));
+}
