@@ -31,7 +31,7 @@ fn a_sweep_writes_one_row_per_value_with_the_value_column() {
     assert_eq!(rows.len(), 6);
     let csv = std::fs::read_to_string(d.path().join("sw/summary.csv")).unwrap();
     let header: Vec<&str> = csv.lines().next().unwrap().split(',').collect();
-    assert_eq!(&header[..3], &["planner", "segments", "scenario"]);
+    assert_eq!(&header[..4], &["planner", "segments", "run", "scenario"]);
     let seg_seed: Vec<(String, String)> = csv
         .lines()
         .skip(1)
@@ -106,4 +106,40 @@ fn resume_skips_finished_experiments_unless_forced() {
     write(d.path(), "e.toml", "name = \"r\"\nscenario = \"s.toml\"\nseed = 5\n[[planner]]\nkind = \"dnmpc\"\n");
     let exp = Experiment::load(&e).unwrap();
     assert!(matches!(execute(&exp, &opts).unwrap(), Outcome::Ran(_)));
+}
+
+#[test]
+fn three_merged_shards_equal_the_unsharded_result() {
+    use harness::shard::{merge, Shard};
+    use polars::prelude::*;
+    let d = tempfile::tempdir().unwrap();
+    write(d.path(), "s.toml", &short(0.3, ""));
+    let e = write(d.path(), "e.toml", "name = \"sh\"\nscenario = \"s.toml\"\n[sweep]\nparameter = \"scenario.weights.beta2\"\nvalues = [0.1, 0.4, 0.7, 1.0]\n[[planner]]\nkind = \"dnmpc\"\n[[planner]]\nkind = \"dnmpc\"\nlabel = \"gs\"\n[planner.params]\nupdate = \"gauss_seidel\"\n");
+    let exp = Experiment::load(&e).unwrap();
+    let whole = d.path().join("whole");
+    execute(&exp, &ExecuteOptions { out: whole.clone(), ..Default::default() }).unwrap();
+    let shards = d.path().join("shards");
+    for i in 0..3 {
+        execute(&exp, &ExecuteOptions { out: shards.clone(), shard: Some(Shard { index: i, count: 3 }), ..Default::default() }).unwrap();
+    }
+    let dirs: Vec<PathBuf> = (0..3).map(|i| shards.join("sh").join(format!("shard-{i}-of-3"))).collect();
+    let merged = d.path().join("merged");
+    assert_eq!(merge(&dirs, &merged).unwrap(), 8);
+    let read = |p: PathBuf| ParquetReader::new(std::fs::File::open(p).unwrap()).finish().unwrap();
+    // Wall-time columns differ from run to run; everything else must be identical.
+    let timing = ["avg_step_time_s", "median_step_time_s", "max_step_time_s", "p99_step_time_s", "solve_time_s"];
+    for file in ["summary.parquet", "steps.parquet"] {
+        let a = read(whole.join("sh").join(file));
+        let b = read(merged.join(file));
+        assert_eq!(a.get_column_names(), b.get_column_names(), "{file}");
+        assert_eq!(a.height(), b.height(), "{file}");
+        for name in a.get_column_names() {
+            if timing.contains(&name.as_str()) {
+                continue;
+            }
+            assert!(a.column(name).unwrap().as_materialized_series().equals_missing(b.column(name).unwrap().as_materialized_series()), "{file}: column {name} differs");
+        }
+    }
+    // Two shards of the same run cannot be merged.
+    assert!(merge(&[dirs[0].clone(), dirs[0].clone()], &d.path().join("bad")).is_err());
 }

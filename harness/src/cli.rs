@@ -29,6 +29,16 @@ enum Command {
         /// Rerun even if the results folder is up to date.
         #[arg(long)]
         force: bool,
+        /// Run only the I-th of N disjoint slices of the runs (0 <= I < N), into OUT/<name>/shard-I-of-N/.
+        #[arg(long, value_name = "I/N")]
+        shard: Option<crate::shard::Shard>,
+    },
+    /// Merge shard folders of one experiment into one results folder.
+    Merge {
+        #[arg(required = true)]
+        dirs: Vec<PathBuf>,
+        #[arg(long)]
+        out: PathBuf,
     },
     /// List the registered planners and the experiment files.
     List {
@@ -69,9 +79,14 @@ pub fn main() -> i32 {
 
 fn dispatch(cmd: Command) -> Result<()> {
     match cmd {
-        Command::Run { experiment, out, dump_instances, force } => {
+        Command::Merge { dirs, out } => {
+            let n = crate::shard::merge(&dirs, &out)?;
+            println!("merged {n} runs into {}", out.display());
+            Ok(())
+        }
+        Command::Run { experiment, out, dump_instances, force, shard } => {
             let exp = Experiment::load(&experiment)?;
-            let opts = ExecuteOptions { out, dump_instances, progress: std::io::stderr().is_terminal(), force };
+            let opts = ExecuteOptions { out, dump_instances, progress: std::io::stderr().is_terminal(), force, shard };
             let summaries = match execute(&exp, &opts)? {
                 Outcome::Ran(s) => s,
                 Outcome::UpToDate => {

@@ -12,6 +12,7 @@ use crate::metrics::Summary;
 use crate::output::write_results;
 use crate::records::RunRecord;
 use crate::runner::{run, RunOptions};
+use crate::shard::Shard;
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use planners::registry;
 use rayon::prelude::*;
@@ -30,6 +31,8 @@ pub struct ExecuteOptions {
     pub progress: bool,
     /// Rerun even if up-to-date results exist.
     pub force: bool,
+    /// Run only this disjoint slice of the experiment's runs, into `shard-I-of-N/`.
+    pub shard: Option<Shard>,
 }
 
 /// What `execute` did.
@@ -77,44 +80,50 @@ fn up_to_date(dir: &Path, fp: &str) -> bool {
 }
 
 /// One run from its spec.
-fn run_one(spec: &RunSpec, dump: Option<(usize, PathBuf)>) -> Result<(RunRecord, f64)> {
+fn run_one(k: usize, spec: &RunSpec, dump: Option<(usize, PathBuf)>) -> Result<(RunRecord, f64)> {
     let entry = registry::find(&spec.kind).ok_or_else(|| Error::Run(format!("unknown planner {}", spec.kind)))?;
     let mut planner = (entry.build)(&spec.scenario, &spec.params).map_err(|e| Error::Run(format!("{}: {}", spec.label, e)))?;
     let opts = RunOptions { seed: spec.seed, comm: spec.comm, dump_instances: dump };
     let t0 = Instant::now();
     let mut record = run(&spec.scenario, planner.as_mut(), &spec.label, &opts, &mut |_| {})?;
     record.sweep = spec.sweep.clone();
+    record.run_index = k;
     Ok((record, t0.elapsed().as_secs_f64()))
 }
 
 /// Runs every run of `exp` and writes `out/<name>/`.
 pub fn execute(exp: &Experiment, opts: &ExecuteOptions) -> Result<Outcome> {
     let started = Instant::now();
-    let dir = opts.out.join(&exp.name);
+    let dir = match &opts.shard {
+        Some(s) => opts.out.join(&exp.name).join(s.folder()),
+        None => opts.out.join(&exp.name),
+    };
+    let selected: Vec<(usize, &RunSpec)> =
+        exp.runs.iter().enumerate().filter(|(k, _)| opts.shard.as_ref().is_none_or(|s| s.contains(*k))).collect();
     let fp = fingerprint(exp);
     if !opts.force && opts.dump_instances.is_none() && up_to_date(&dir, &fp) {
         return Ok(Outcome::UpToDate);
     }
-    let progress = Progress::new(exp.runs.len() as u64, opts.progress);
+    let progress = Progress::new(selected.len() as u64, opts.progress);
     progress.bar.set_prefix(exp.name.clone());
     let dump = |k: usize, spec: &RunSpec| opts.dump_instances.map(|kk| (kk.max(1), dir.join("instances").join(format!("{}_{k}", spec.label))));
     let done = Mutex::new(());
     let body = |(k, spec): (usize, &RunSpec)| -> Result<(RunRecord, f64)> {
-        let r = run_one(spec, dump(k, spec));
+        let r = run_one(k, spec, dump(k, spec));
         let _g = done.lock();
         progress.bar.inc(1);
         progress.tick(&spec.label);
         r
     };
     let results: Vec<Result<(RunRecord, f64)>> = if exp.parallel {
-        exp.runs.par_iter().enumerate().map(body).collect()
+        selected.par_iter().map(|(k, s)| body((*k, *s))).collect()
     } else {
-        exp.runs.iter().enumerate().map(body).collect()
+        selected.iter().map(|(k, s)| body((*k, *s))).collect()
     };
     progress.bar.finish_and_clear();
     let mut runs = Vec::with_capacity(results.len());
     let mut infos = Vec::with_capacity(results.len());
-    for (spec, r) in exp.runs.iter().zip(results) {
+    for ((_, spec), r) in selected.iter().zip(results) {
         let (record, wall) = r?;
         infos.push(RunInfo { planner: spec.label.clone(), kind: spec.kind.clone(), seed: spec.seed, steps: record.steps, wall_time_s: wall });
         runs.push(record);
@@ -140,7 +149,7 @@ pub fn execute(exp: &Experiment, opts: &ExecuteOptions) -> Result<Outcome> {
         parallel_runs: exp.parallel,
         runs: infos,
     };
-    let scenarios: Vec<_> = exp.runs.iter().map(|r| r.scenario.clone()).collect();
+    let scenarios: Vec<_> = selected.iter().map(|(_, r)| r.scenario.clone()).collect();
     write_results(&dir, &exp.name, &exp.description, &scenarios, &runs, &manifest).map(Outcome::Ran)
 }
 

@@ -18,4 +18,5 @@ pub mod plant;
 pub mod records;
 pub mod report;
 pub mod runner;
+pub mod shard;
 pub mod tables;

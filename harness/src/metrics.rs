@@ -7,6 +7,8 @@ use planners::{Scenario, UavState};
 /// Per-run metrics.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Summary {
+    /// Index of the run in the experiment's expansion.
+    pub run: usize,
     pub planner: String,
     /// (column, value) of the swept parameter, written after `planner`.
     pub sweep: Option<(String, Cell)>,
@@ -114,6 +116,7 @@ pub fn summarize(run: &RunRecord, scenario: &Scenario) -> Summary {
         acc
     });
     Summary {
+        run: run.run_index,
         planner: run.planner.clone(),
         sweep: run.sweep.clone(),
         scenario: run.scenario.clone(),
@@ -164,6 +167,7 @@ impl Summary {
         let i = |n: &str, x: usize| (n.to_string(), Cell::I64(x as i64));
         let mut row: Row = vec![("planner".into(), Cell::Str(self.planner.clone()))];
         row.extend(self.sweep.clone());
+        row.push(i("run", self.run));
         row.extend([
             ("scenario".into(), Cell::Str(self.scenario.clone())),
             i("seed", self.seed as usize),
@@ -207,6 +211,7 @@ pub fn step_rows(run: &RunRecord) -> Vec<Row> {
             };
             let mut row: Row = vec![("planner".into(), Cell::Str(run.planner.clone()))];
             row.extend(run.sweep.clone());
+            row.push(("run".into(), Cell::I64(run.run_index as i64)));
             row.extend([
                 ("seed".into(), Cell::I64(run.seed as i64)),
                 ("step".into(), Cell::I64(r.step as i64)),

@@ -55,4 +55,6 @@ pub struct RunRecord {
     pub complexity: Complexity,
     /// (column, value) of the experiment's swept parameter, if any.
     pub sweep: Option<(String, crate::tables::Cell)>,
+    /// Index of the run in the experiment's expansion (the `run` column; shards keep it).
+    pub run_index: usize,
 }

@@ -113,6 +113,7 @@ pub fn run(
         final_states: states,
         complexity: planner.complexity(),
         sweep: None,
+        run_index: 0,
     })
 }
 
