@@ -151,13 +151,13 @@ pub fn evaluate(jp: &Joint, x: &[f64], need: Need, ws: &mut JointWorkspace) -> f
         }
     }
     ws.stage = st;
-    let pen = &jp.params.penalty;
-    total += pen.delta * omega.powf(pen.beta);
+    let (value, d1, d2) = crate::cost::omega::omega_cost(&jp.params.penalty, omega);
+    total += value;
     if need >= Need::Gradient {
-        ws.grad[iw] += pen.delta * pen.beta * omega.powf(pen.beta - 1.0);
+        ws.grad[iw] += d1;
     }
     if need >= Need::Hessian {
-        ws.hess[(iw, iw)] += pen.delta * pen.beta * (pen.beta - 1.0) * omega.powf(pen.beta - 2.0);
+        ws.hess[(iw, iw)] += d2;
     }
     total
 }

@@ -11,6 +11,7 @@ pub mod collision;
 pub mod control;
 pub mod formation;
 pub mod obstacle;
+pub mod omega;
 pub mod relaxed;
 pub mod stage;
 pub mod target;

@@ -145,13 +145,13 @@ pub fn evaluate(inst: &Instance, x: &[f64], need: Need, ws: &mut Workspace) -> f
         }
         (p, v) = euler_step(&p, &v, &a, h);
     }
-    let pen = &inst.params.penalty;
-    total += pen.delta * omega.powf(pen.beta);
+    let (value, d1, d2) = cost::omega::omega_cost(&inst.params.penalty, omega);
+    total += value;
     if need >= Need::Gradient {
-        ws.grad[iw] += pen.delta * pen.beta * omega.powf(pen.beta - 1.0);
+        ws.grad[iw] += d1;
     }
     if need >= Need::Hessian {
-        ws.hess[(iw, iw)] += pen.delta * pen.beta * (pen.beta - 1.0) * omega.powf(pen.beta - 2.0);
+        ws.hess[(iw, iw)] += d2;
     }
     total
 }
