@@ -88,7 +88,9 @@ pub fn execute(exp: &Experiment, opts: &ExecuteOptions) -> Result<Vec<Summary>> 
         wall_time_s: started.elapsed().as_secs_f64(),
         runs: infos,
     };
-    write_results(&dir, &exp.name, &exp.description, &exp.scenario, &runs, &manifest)
+    let summaries = write_results(&dir, &exp.name, &exp.description, &exp.scenario, &runs, &manifest)?;
+    crate::figures::write_run_figures(&dir, &exp.scenario, &runs)?;
+    Ok(summaries)
 }
 
 fn display(p: &Path) -> String {

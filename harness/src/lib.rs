@@ -4,13 +4,14 @@
 //! [`runner`] flies each planner in closed loop through the [`planners::Planner`] trait with
 //! the [`plant`] and the [`comm`] model, [`records`] holds what every step produced,
 //! [`metrics`] reduces a run to its summary row, [`tables`] and [`output`] write CSV, Parquet,
-//! Markdown and the [`manifest`], and [`cli`] is the `swarmbench` command line.
+//! Markdown and the [`manifest`], [`figures`] draws the PNG/SVG figures, and [`cli`] is the `swarmbench` command line.
 
 pub mod cli;
 pub mod comm;
 pub mod error;
 pub mod execute;
 pub mod experiment;
+pub mod figures;
 pub mod manifest;
 pub mod metrics;
 pub mod output;
