@@ -42,7 +42,7 @@ const PAD: i32 = 10;
 pub fn width<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, entries: &[Entry]) -> u32 {
     let font = style::text(style::size::LEGEND);
     let widest = entries.iter().filter_map(|e| area.estimate_text_size(&e.label, &font).ok()).map(|(w, _)| w).max().unwrap_or(0);
-    if entries.is_empty() { 0 } else { widest + (SAMPLE + 3 * PAD) as u32 }
+    if entries.is_empty() { 0 } else { widest + (SAMPLE + 5 * PAD) as u32 }
 }
 
 /// Draws `entries` top-down in `area`, starting `top` px from its top (to line up with the plot).

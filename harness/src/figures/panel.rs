@@ -7,7 +7,7 @@
 use super::data::{finite_range, num, Points};
 use super::backends::{self, Figure, Size};
 use super::layout::{self, MARGIN, X_LABEL_AREA, Y_LABEL_AREA};
-use super::legend::{Entry, Swatch};
+use super::legend::{self, Entry, Swatch};
 use super::marks;
 use super::style::{self, SeriesStyle};
 use crate::error::Result;
@@ -151,10 +151,10 @@ pub fn tick_label(v: f64, span: f64, scale: Scale) -> String {
     if s.contains('.') { s.trim_end_matches('0').trim_end_matches('.').to_string() } else { s }
 }
 
-/// Draws `panel` into `area`.
-pub fn draw<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, panel: &Panel) -> Result<()> {
+/// Draws `panel` into `area`, its legend column at least `legend_width` px wide.
+pub fn draw<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, panel: &Panel, legend_width: u32) -> Result<()> {
     let top = (MARGIN + if panel.title.is_empty() { 0 } else { caption_height() }) as i32;
-    let plot = layout::with_legend(area, &panel.legend(), top)?;
+    let plot = layout::with_legend(area, &panel.legend(), top, legend_width)?;
     let (x0, x1) = panel.x_range();
     let (y0, y1) = panel.y_range();
     match (panel.x_scale, panel.y_scale) {
@@ -217,8 +217,9 @@ pub struct PanelFigure {
 impl Figure for PanelFigure {
     fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> Result<()> {
         let body = layout::titled(root, &self.title)?;
+        let legend_width = self.panels.iter().map(|p| legend::width(root, &p.legend())).max().unwrap_or(0);
         for (cell, panel) in layout::grid(&body, self.rows, self.cols).iter().zip(&self.panels) {
-            draw(cell, panel)?;
+            draw(cell, panel, legend_width)?;
         }
         Ok(())
     }
@@ -258,7 +259,8 @@ where
         .y_label_formatter(&yfmt)
         .x_labels(8)
         .y_labels(6)
-        .light_line_style(RGBColor(235, 235, 235))
+        .max_light_lines(1)
+        .light_line_style(RGBColor(240, 240, 240))
         .bold_line_style(RGBColor(215, 215, 215))
         .draw()?;
     Ok(())

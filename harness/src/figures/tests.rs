@@ -290,3 +290,18 @@ fn plotting_errors_become_run_errors() {
     assert!(matches!(e, crate::error::Error::Run(ref m) if m.contains("drawing a figure")), "{e:?}");
     assert!(style::register_font().is_ok() && style::register_font().is_ok(), "registration is idempotent");
 }
+
+#[test]
+fn path_simplification_keeps_ends_and_visible_wiggles_only() {
+    let px = |p: &(i32, i32)| *p;
+    // A straight run of 100 points collapses to its ends.
+    let line: Vec<(i32, i32)> = (0..100).map(|k| (k, 2 * k)).collect();
+    assert_eq!(marks::simplify(line, px), vec![(0, 0), (99, 198)]);
+    // A 3-px zig-zag survives point for point.
+    let zig: Vec<(i32, i32)> = (0..10).map(|k| (4 * k, 3 * (k % 2))).collect();
+    assert_eq!(marks::simplify(zig.clone(), px), zig);
+    // 1-px rounding jitter while crawling to a target leaves no short segments.
+    let crawl: Vec<(i32, i32)> = (0..40).map(|k| (k / 4, k % 2)).collect();
+    let kept = marks::simplify(crawl, px);
+    assert!(kept.windows(2).all(|w| (w[1].0 - w[0].0).abs().max((w[1].1 - w[0].1).abs()) >= 3), "{kept:?}");
+}

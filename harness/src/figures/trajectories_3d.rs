@@ -51,14 +51,14 @@ impl View3d<'_> {
 impl Figure for View3d<'_> {
     fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> Result<()> {
         let body = layout::titled(root, self.title)?;
-        let plot = layout::with_legend(&body, &scene::legend(&self.flown, self.scenario), MARGIN as i32)?;
+        let plot = layout::with_legend(&body, &scene::legend(&self.flown, self.scenario), MARGIN as i32, 0)?;
         let (xr, yr) = scene::extent_xy(&self.flown, self.scenario);
         let zr = self.z_range();
         let mut chart = ChartBuilder::on(&plot).margin(MARGIN).build_cartesian_3d(xr.0..xr.1, zr.0..zr.1, yr.0..yr.1)?;
         // Same pixels per metre on every axis (plotters would otherwise make a cube).
         let (w, h) = plot.dim_in_pixel();
         let longest = (xr.1 - xr.0).max(yr.1 - yr.0).max(zr.1 - zr.0);
-        let ppm = 0.62 * w.min(h) as f64 / longest;
+        let ppm = 0.8 * w.min(h) as f64 / longest;
         let px = |r: (f64, f64)| ((r.1 - r.0) * ppm).round() as i32;
         chart.set_3d_pixel_range((px(xr), px(zr), px(yr)));
         chart.with_projection(|mut p| {
@@ -117,13 +117,14 @@ fn cylinder<DB: DrawingBackend>(area: &Area3d<DB>, c: [f64; 2], r: f64, (z0, z1)
     Ok(())
 }
 
-/// "x (m)", "y (m)", "z (m)" beside the middle of the axes' front edges (plotters' 3-D axes
-/// have no descriptions of their own).
+/// "x (m)", "y (m)", "z (m)" just outside the edges plotters puts the tick labels on (with this
+/// projection: x along the front edge at the largest y, y along the edge at the largest x, z up
+/// the front-left corner); plotters' 3-D axes have no descriptions of their own.
 fn axis_titles<DB: DrawingBackend>(area: &Area3d<DB>, xr: (f64, f64), yr: (f64, f64), zr: (f64, f64)) -> Result<()> {
     let font = style::text(style::size::AXIS_LABEL);
     let (dx, dy) = (0.12 * (xr.1 - xr.0), 0.12 * (yr.1 - yr.0));
-    area.draw(&Text::new("x (m)", (0.5 * (xr.0 + xr.1), zr.0, yr.0 - dy), font.clone()))?;
-    area.draw(&Text::new("y (m)", (xr.1 + dx, zr.0, 0.5 * (yr.0 + yr.1)), font.clone()))?;
-    area.draw(&Text::new("z (m)", (xr.0 - dx, 0.5 * (zr.0 + zr.1), yr.0), font))?;
+    area.draw(&Text::new("x (m)", (0.5 * (xr.0 + xr.1), zr.0, yr.1 + 1.5 * dy), font.clone()))?;
+    area.draw(&Text::new("y (m)", (xr.1 + 1.5 * dx, zr.0, 0.5 * (yr.0 + yr.1)), font.clone()))?;
+    area.draw(&Text::new("z (m)", (xr.0 - 0.3 * dx, zr.1 + 0.12 * (zr.1 - zr.0), yr.1), font))?;
     Ok(())
 }

@@ -48,7 +48,7 @@ pub fn plot_pixels(dim: (u32, u32)) -> (u32, u32) {
 impl Figure for XyMap<'_> {
     fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> Result<()> {
         let body = layout::titled(root, self.title)?;
-        let plot = layout::with_legend(&body, &scene::legend(&self.flown, self.scenario), MARGIN as i32)?;
+        let plot = layout::with_legend(&body, &scene::legend(&self.flown, self.scenario), MARGIN as i32, 0)?;
         let (xr, yr) = scene::extent_xy(&self.flown, self.scenario);
         let (xr, yr) = equal_aspect(xr, yr, plot_pixels(plot.dim_in_pixel()));
         let mut chart = ChartBuilder::on(&plot)
