@@ -150,7 +150,9 @@ pub fn execute(exp: &Experiment, opts: &ExecuteOptions) -> Result<Outcome> {
         runs: infos,
     };
     let scenarios: Vec<_> = selected.iter().map(|(_, r)| r.scenario.clone()).collect();
-    write_results(&dir, &exp.name, &exp.description, &scenarios, &runs, &manifest).map(Outcome::Ran)
+    let summaries = write_results(&dir, &exp.name, &exp.description, &scenarios, &runs, &manifest)?;
+    crate::experiment_figures::write(&dir, exp, &scenarios, &runs, &summaries)?;
+    Ok(Outcome::Ran(summaries))
 }
 
 fn display(p: &Path) -> String {

@@ -1,0 +1,109 @@
+//! Which figures an experiment gets. A plain experiment gets every run figure (paper
+//! Figs. 3–7, 11, 12). A sweep gets its sweep chart — the summary metrics against the swept
+//! value, one line per planner, averaged over seeds (Figs. 8, 9, 13) — and the trajectory cost
+//! and formation error of a few runs overlaid (Figs. 10, 14), with their x-y paths.
+
+use crate::error::Result;
+use crate::experiment::Experiment;
+use crate::figures::{cost_and_formation, trajectories_xy, write_run_figures, xy_series, NamedSeries, SeriesPanel};
+use crate::metrics::Summary;
+use crate::records::RunRecord;
+use crate::tables::{fmt_num, Cell};
+use planners::Scenario;
+use std::path::{Path, PathBuf};
+
+/// How many runs a sweep overlays at most.
+const OVERLAY: usize = 4;
+
+/// The axis label of a swept column.
+fn axis_label(column: &str) -> String {
+    match column {
+        "segments" => "M (control segments)".into(),
+        "beta2" => "β2 (formation weight)".into(),
+        "delay_s" => "communication delay d_c (s)".into(),
+        "loss_probability" => "broadcast loss probability p".into(),
+        other => other.replace('_', " "),
+    }
+}
+
+fn value_text(c: &Cell) -> String {
+    match c {
+        Cell::F64(x) => fmt_num(*x),
+        Cell::Str(s) => s.clone(),
+        Cell::I64(i) => i.to_string(),
+        Cell::Bool(b) => b.to_string(),
+        Cell::F64List(_) => String::new(),
+    }
+}
+
+/// One line per planner of `metric` against the swept value, averaged over seeds.
+fn lines(summaries: &[Summary], metric: impl Fn(&Summary) -> f64) -> Vec<NamedSeries> {
+    let mut labels: Vec<&str> = Vec::new();
+    for s in summaries {
+        if !labels.contains(&s.planner.as_str()) {
+            labels.push(&s.planner);
+        }
+    }
+    labels
+        .iter()
+        .map(|l| {
+            let mut pts: Vec<(f64, f64, usize)> = Vec::new();
+            for s in summaries.iter().filter(|s| s.planner == *l) {
+                let Some((_, Cell::F64(x))) = &s.sweep else { continue };
+                match pts.iter_mut().find(|p| p.0 == *x) {
+                    Some(p) => {
+                        p.1 += metric(s);
+                        p.2 += 1;
+                    }
+                    None => pts.push((*x, metric(s), 1)),
+                }
+            }
+            NamedSeries { name: l.to_string(), points: pts.into_iter().map(|(x, y, n)| (x, y / n as f64)).collect() }
+        })
+        .collect()
+}
+
+/// Writes the experiment's figures into `dir`; returns the files.
+pub fn write(dir: &Path, exp: &Experiment, scenarios: &[Scenario], runs: &[RunRecord], summaries: &[Summary]) -> Result<Vec<PathBuf>> {
+    let Some(sweep) = &exp.sweep else {
+        return write_run_figures(dir, &exp.scenario, runs);
+    };
+    let mut out = Vec::new();
+    let column = sweep.column();
+    let numeric = summaries.iter().all(|s| matches!(&s.sweep, Some((_, Cell::F64(_)))));
+    if numeric {
+        let mut panels = vec![
+            SeriesPanel { y_label: "average trajectory cost".into(), series: lines(summaries, |s| s.avg_trajectory_cost) },
+            SeriesPanel { y_label: "accumulated trajectory cost Σ J·Δ".into(), series: lines(summaries, |s| s.accumulated_trajectory_cost) },
+            SeriesPanel { y_label: "average computation time (s)".into(), series: lines(summaries, |s| s.avg_step_time_s) },
+        ];
+        if column.starts_with("beta") {
+            panels = vec![
+                SeriesPanel { y_label: "J_tgt (unweighted)".into(), series: lines(summaries, |s| s.j_tgt) },
+                SeriesPanel { y_label: "J_form (unweighted)".into(), series: lines(summaries, |s| s.j_form) },
+            ];
+        }
+        out.extend(xy_series(&dir.join("sweep"), &format!("{}: against {}", exp.name, axis_label(column)), &axis_label(column), &panels, false)?);
+    }
+    // A few runs of the first seed overlaid, relabelled by their swept value.
+    let first_seed = runs.first().map(|r| r.seed).unwrap_or(0);
+    let chosen: Vec<RunRecord> = {
+        let of_seed: Vec<&RunRecord> = runs.iter().filter(|r| r.seed == first_seed).collect();
+        let step = of_seed.len().div_ceil(OVERLAY).max(1);
+        of_seed
+            .iter()
+            .step_by(step)
+            .map(|r| {
+                let mut r = (*r).clone();
+                if let Some((c, v)) = &r.sweep {
+                    r.planner = format!("{} {c} = {}", r.planner, value_text(v));
+                }
+                r
+            })
+            .collect()
+    };
+    let scenario = scenarios.first().unwrap_or(&exp.scenario);
+    out.extend(cost_and_formation(&dir.join("cost_formation"), &format!("{}: trajectory cost and formation error", exp.name), &chosen, &scenario.formation_offsets())?);
+    out.extend(trajectories_xy(&dir.join("trajectories_xy"), &format!("{}: x-y paths", exp.name), &chosen, scenario)?);
+    Ok(out)
+}
