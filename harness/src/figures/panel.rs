@@ -11,6 +11,7 @@ use super::legend::{self, Entry, Swatch};
 use super::marks;
 use super::style::{self, SeriesStyle};
 use crate::error::Result;
+use plotters::coord::combinators::{BindKeyPoints, LogCoord, WithKeyPoints};
 use plotters::coord::ranged1d::{AsRangedCoord, Ranged, ValueFormatter};
 use plotters::coord::Shift;
 use plotters::prelude::*;
@@ -72,6 +73,9 @@ pub struct Panel {
     pub refs: Vec<RefLine>,
     pub x_scale: Scale,
     pub y_scale: Scale,
+    /// Margin added on each side of the x data range, as a fraction of it: 0 for time axes
+    /// (the run starts and ends at the frame), a little for sweeps so end samples stay visible.
+    pub x_pad: f64,
 }
 
 /// x-axis label of every time series.
@@ -108,7 +112,7 @@ impl Panel {
 
     fn x_range(&self) -> (f64, f64) {
         let xs = self.series.iter().flat_map(|s| s.points.iter().map(|p| p.0)).filter(|x| self.visible(*x, self.x_scale));
-        padded(finite_range(xs), self.x_scale, 0.0)
+        padded(finite_range(xs), self.x_scale, self.x_pad)
     }
 
     fn y_range(&self) -> (f64, f64) {
@@ -142,13 +146,45 @@ pub fn tick_label(v: f64, span: f64, scale: Scale) -> String {
     let a = v.abs();
     let decimals = match scale {
         Scale::Linear if a < span * 1e-9 => return "0".into(),
-        _ if !(1e-3..1e5).contains(&a) => return format!("{v:.0e}"),
+        _ if !(1e-3..1e5).contains(&a) => {
+            // Mantissa digits enough to tell ticks `span` apart (one for log axes' 1-2-5 ticks).
+            let digits = match scale {
+                Scale::Linear => (a.log10().floor() - span.log10().floor() + 1.0).clamp(0.0, 3.0) as usize,
+                Scale::Log => 1,
+            };
+            let s = format!("{v:.digits$e}");
+            return match s.split_once('e') {
+                Some((m, e)) if m.contains('.') => format!("{}e{e}", m.trim_end_matches('0').trim_end_matches('.')),
+                _ => s,
+            };
+        }
         Scale::Linear if span >= 20.0 => 0,
         Scale::Linear => (2.0 - span.log10().floor()).clamp(0.0, 6.0) as usize,
         Scale::Log => (2.0 - a.log10().floor()).clamp(0.0, 6.0) as usize,
     };
     let s = format!("{v:.decimals$}");
     if s.contains('.') { s.trim_end_matches('0').trim_end_matches('.').to_string() } else { s }
+}
+
+/// Ticks of a log axis over [lo, hi]: (labelled, grid-only). Labelled are 1, 2, 5 × 10^k, or every
+/// integer multiple when the range holds fewer than three of those (plotters' own log axis
+/// labels only powers of ten, which leaves a range of one decade with a single label).
+pub fn log_ticks(lo: f64, hi: f64) -> (Vec<f64>, Vec<f64>) {
+    let mut all = Vec::new();
+    if lo > 0.0 && hi > lo && hi.is_finite() {
+        for k in lo.log10().floor() as i32..=hi.log10().ceil() as i32 {
+            for m in 1..10 {
+                let v = m as f64 * 10f64.powi(k);
+                if v >= lo * (1.0 - 1e-9) && v <= hi * (1.0 + 1e-9) {
+                    all.push((m, v));
+                }
+            }
+        }
+    }
+    let main: Vec<f64> = all.iter().filter(|(m, _)| [1, 2, 5].contains(m)).map(|(_, v)| *v).collect();
+    let values: Vec<f64> = all.iter().map(|(_, v)| *v).collect();
+    let labelled = if main.len() >= 3 { main } else { values.clone() };
+    (labelled, values)
 }
 
 /// Draws `panel` into `area`, its legend column at least `legend_width` px wide.
@@ -159,10 +195,16 @@ pub fn draw<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, panel: &Panel, le
     let (y0, y1) = panel.y_range();
     match (panel.x_scale, panel.y_scale) {
         (Scale::Linear, Scale::Linear) => draw_on(&plot, panel, x0..x1, y0..y1),
-        (Scale::Log, Scale::Log) => draw_on(&plot, panel, (x0..x1).log_scale(), (y0..y1).log_scale()),
-        (Scale::Linear, Scale::Log) => draw_on(&plot, panel, x0..x1, (y0..y1).log_scale()),
-        (Scale::Log, Scale::Linear) => draw_on(&plot, panel, (x0..x1).log_scale(), y0..y1),
+        (Scale::Log, Scale::Log) => draw_on(&plot, panel, log_axis(x0, x1), log_axis(y0, y1)),
+        (Scale::Linear, Scale::Log) => draw_on(&plot, panel, x0..x1, log_axis(y0, y1)),
+        (Scale::Log, Scale::Linear) => draw_on(&plot, panel, log_axis(x0, x1), y0..y1),
     }
+}
+
+/// A log axis over [lo, hi] with the ticks of [`log_ticks`].
+fn log_axis(lo: f64, hi: f64) -> WithKeyPoints<LogCoord<f64>> {
+    let (labelled, grid) = log_ticks(lo, hi);
+    (lo..hi).log_scale().with_key_points(labelled).with_light_points(grid)
 }
 
 /// Height plotters gives a chart caption of the axis-label size.

@@ -82,8 +82,10 @@ pub fn legend(flown: &[Flown], scenario: &Scenario) -> Vec<Entry> {
     e.push(Entry::new("start", Swatch::Circle(style::REFERENCE)));
     e.push(Entry::new("target", Swatch::Cross(style::REFERENCE)));
     let obs = obstacles(scenario);
-    if let Some(o) = obs.iter().find(|o| o.travel_to.is_none()) {
-        e.push(Entry::new(format!("obstacle, r = {} m", super::data::num(o.radius)), Swatch::Patch(style::OBSTACLE, style::OBSTACLE_ALPHA)));
+    let radii: Vec<f64> = obs.iter().filter(|o| o.travel_to.is_none()).map(|o| o.radius).collect();
+    if let Some(r) = radii.first() {
+        let label = if radii.iter().all(|x| (x - r).abs() < 1e-9) { format!("obstacle, r = {} m", super::data::num(*r)) } else { "obstacle (safety radius)".into() };
+        e.push(Entry::new(label, Swatch::Patch(style::OBSTACLE, style::OBSTACLE_ALPHA)));
     }
     if obs.iter().any(|o| o.travel_to.is_some()) {
         e.push(Entry::new("moving obstacle at t = 0", Swatch::Patch(style::MOVING, style::OBSTACLE_ALPHA)));

@@ -33,6 +33,7 @@ pub fn xy_series(stem: &Path, title: &str, x_label: &str, panels: &[SeriesPanel]
             y_label: p.y_label.clone(),
             x_scale: scale,
             y_scale: scale,
+            x_pad: 0.05,
             series: p
                 .series
                 .iter()

@@ -4,7 +4,7 @@
 //! side by side (same colour for UAV 1 everywhere, same text sizes at the same pixel size).
 
 use crate::error::{Error, Result};
-use plotters::style::{Color, FontStyle, RGBColor, ShapeStyle, TextStyle};
+use plotters::style::{Color, FontStyle, IntoFont, RGBColor, ShapeStyle, TextStyle};
 use std::sync::OnceLock;
 
 /// The font family every text element uses. It is the only family registered, so plotters'
@@ -63,7 +63,7 @@ pub mod size {
     pub const TICK: u32 = 20;
     pub const LEGEND: u32 = 20;
     /// Width of a data line.
-    pub const LINE: u32 = 3;
+    pub const LINE: u32 = 4;
     /// Radius of start / target markers.
     pub const MARKER: u32 = 9;
 }
@@ -73,9 +73,8 @@ pub fn text(px: u32) -> TextStyle<'static> {
     TextStyle::from((FONT, px as f64).into_font())
 }
 
-use plotters::style::IntoFont;
 
-/// The stroke of the `k`-th data series.
+/// The stroke of a data line in colour `c`.
 pub fn line(c: RGBColor) -> ShapeStyle {
     c.stroke_width(size::LINE)
 }
@@ -121,7 +120,8 @@ impl SeriesStyle {
     }
 
     /// Series `item` of run `run` among `n_runs`: one colour per item for a single run, one
-    /// colour per run and one dash per item for several.
+    /// colour per run and one dash per item for several (the four dash patterns repeat from the
+    /// fifth item on; the legend still tells them apart by label).
     pub fn of(run: usize, n_runs: usize, item: usize) -> Self {
         if n_runs <= 1 { Self::nth(item) } else { Self { colour: colour(run), dash: Dash::nth(item) } }
     }

@@ -273,6 +273,15 @@ fn log_log_series_skips_non_positive_values_and_labels_decades() {
 }
 
 #[test]
+fn log_axes_label_at_least_three_ticks() {
+    let (labelled, grid) = panel::log_ticks(2.7, 55.0);
+    assert_eq!(labelled, vec![5.0, 10.0, 20.0, 50.0]);
+    assert_eq!(grid.len(), 7 + 5);
+    let (labelled, _) = panel::log_ticks(3.0, 9.0);
+    assert_eq!(labelled, vec![3.0, 4.0, 5.0, 6.0, 7.0, 8.0, 9.0]);
+}
+
+#[test]
 fn tick_labels_drop_trailing_zeros() {
     use panel::{tick_label, Scale::*};
     assert_eq!(tick_label(0.5, 3.0, Linear), "0.5");
@@ -282,6 +291,10 @@ fn tick_labels_drop_trailing_zeros() {
     assert_eq!(tick_label(0.004, 7.0, Log), "0.004");
     assert_eq!(tick_label(20.0, 100.0, Log), "20");
     assert_eq!(tick_label(1e-4, 1.0, Log), "1e-4");
+    // Sub-milli ticks 2e-5 apart stay distinct.
+    assert_eq!(tick_label(1.2e-4, 1.05e-4, Linear), "1.2e-4");
+    assert_eq!(tick_label(1e-4, 1.05e-4, Linear), "1e-4");
+    assert_eq!(tick_label(2e-5, 1.05e-4, Linear), "2e-5");
 }
 
 #[test]
