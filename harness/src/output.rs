@@ -16,6 +16,12 @@ pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<()> {
     std::fs::create_dir_all(dir).map_err(Error::io(format!("creating {}", dir.display())))?;
     let mut tmp = tempfile::NamedTempFile::new_in(dir).map_err(Error::io(format!("creating a file in {}", dir.display())))?;
     tmp.write_all(bytes).map_err(Error::io(format!("writing {}", path.display())))?;
+    // Temporary files are created private (0600); results are for everyone to read.
+    #[cfg(unix)]
+    {
+        use std::os::unix::fs::PermissionsExt;
+        tmp.as_file().set_permissions(std::fs::Permissions::from_mode(0o644)).map_err(Error::io(format!("setting permissions of {}", path.display())))?;
+    }
     tmp.persist(path).map_err(|e| Error::Io { context: format!("renaming into {}", path.display()), source: e.error })?;
     Ok(())
 }
