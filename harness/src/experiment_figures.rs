@@ -12,7 +12,8 @@ use crate::tables::{fmt_num, Cell};
 use planners::Scenario;
 use std::path::{Path, PathBuf};
 
-/// How many runs a sweep overlays at most.
+/// How many runs a sweep overlays at most: the first ones (e.g. the 0, 5, 10 and 15 ms delays,
+/// the 10 ms run being the paper's Fig. 14).
 const OVERLAY: usize = 4;
 
 /// The axis label of a swept column.
@@ -88,13 +89,11 @@ pub fn write(dir: &Path, exp: &Experiment, scenarios: &[Scenario], runs: &[RunRe
     // A few runs of the first seed overlaid, relabelled by their swept value.
     let first_seed = runs.first().map(|r| r.seed).unwrap_or(0);
     let chosen: Vec<RunRecord> = {
-        let of_seed: Vec<&RunRecord> = runs.iter().filter(|r| r.seed == first_seed).collect();
-        let step = of_seed.len().div_ceil(OVERLAY).max(1);
-        of_seed
-            .iter()
-            .step_by(step)
+        runs.iter()
+            .filter(|r| r.seed == first_seed)
+            .take(OVERLAY)
             .map(|r| {
-                let mut r = (*r).clone();
+                let mut r = r.clone();
                 if let Some((c, v)) = &r.sweep {
                     r.planner = format!("{} {c} = {}", r.planner, value_text(v));
                 }

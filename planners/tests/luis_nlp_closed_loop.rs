@@ -3,11 +3,10 @@
 //! from its new state (hover at t = 0), obstacles from the scenario.
 //!
 //! The full flight (to the targets, ~18.5 s simulated, ~460 steps) takes 60–80 s of wall time
-//! on the 2 shared cores of this project's machines, over the test budget, so it is
-//! `#[ignore]`d (run it with `-- --ignored`). The default test flies the first 6 s and checks
-//! progress towards every target, separation and that no solve failed.
+//! on the 2 shared cores of this project's machines: the slowest test of the suite, kept
+//! because it is the only check that the stagewise baseline reaches its targets.
 //!
-//! Both write their figures (reached, time, min separation and obstacle clearance, mean
+//! It writes its figures (reached, time, min separation and obstacle clearance, mean
 //! per-UAV solve time and Ipopt iterations, failures) to
 //! `$CARGO_TARGET_TMPDIR/luis_nlp_closed_loop*.txt` instead of printing them.
 
@@ -92,21 +91,13 @@ fn fly(cap_s: f64, file: &str) -> Flight {
 }
 
 #[test]
-fn luis_nlp_makes_progress_for_6_s_without_losing_separation() {
-    let f = fly(6.0, "luis_nlp_closed_loop_6s.txt");
-    assert!(f.t >= 6.0 - 1e-9, "{}", f.summary);
-    // At ≤ 0.4 m/s per axis, 6 s can cover at most 2.4 m; ask for a third of that.
-    for (a, b) in f.start_dist.iter().zip(&f.end_dist) {
-        assert!(a - b > 0.8, "{}", f.summary);
-    }
-    assert!(f.min_sep >= f.scenario.safety.xi_pr - SEPARATION_SLACK, "{}", f.summary);
-    assert_eq!(f.failures, 0, "{}", f.summary);
-}
-
-#[test]
-#[ignore = "the full flight takes 60-80 s of wall time on the project's shared 2-core machines"]
 fn luis_nlp_flies_the_paper_scenario_to_the_targets_without_losing_separation() {
     let f = fly(f64::INFINITY, "luis_nlp_closed_loop.txt");
     assert!(f.reached, "{}", f.summary);
+    assert!(f.t < f.scenario.termination.time_cap_s, "{}", f.summary);
+    for (a, b) in f.start_dist.iter().zip(&f.end_dist) {
+        assert!(b < a && *b < f.scenario.termination.tolerance_m, "{}", f.summary);
+    }
     assert!(f.min_sep >= f.scenario.safety.xi_pr - SEPARATION_SLACK, "{}", f.summary);
+    assert_eq!(f.failures, 0, "{}", f.summary);
 }

@@ -14,16 +14,16 @@
 //! with Ipopt's warm-start options.
 //!
 //! Failure: if Ipopt does not end with success/acceptable, or returns non-finite values, the
-//! step is recorded as [`SolveStatus::Failed`] and the UAV applies the safe fallback: the
-//! previous plan's input sequence shifted by one stage and clipped to the box (zero input if
-//! there is no previous plan). This is a stopgap; an artificial-potential-field backup is to
-//! replace it.
+//! step is recorded as [`SolveStatus::Failed`] and the UAV applies the paper's backup
+//! (Remark 4), the artificial potential field of [`crate::apf`]; its roll-out is the prediction
+//! and the next step's warm start.
 
 pub mod layout;
 pub mod problem;
 #[cfg(test)]
 mod tests;
 
+use crate::apf::{self, ApfParams, Envelope};
 use crate::dynamics::clamp_box;
 use crate::error::FieldError;
 use crate::geometry::Vec3;
@@ -44,7 +44,7 @@ pub const ENTRY: PlannerEntry = PlannerEntry {
 };
 
 /// Parameters of the `luis_nlp` planner in an experiment file.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct LuisNlpParams {
     /// Ipopt `tol`.
@@ -53,11 +53,13 @@ pub struct LuisNlpParams {
     pub max_iter: i32,
     /// Warm-start Ipopt's multipliers (shifted) as well as the inputs.
     pub warm_start_multipliers: bool,
+    /// Gains of the APF law applied when a solve fails (Remark 4).
+    pub backup: ApfParams,
 }
 
 impl Default for LuisNlpParams {
     fn default() -> Self {
-        Self { tol: 1e-8, max_iter: 200, warm_start_multipliers: true }
+        Self { tol: 1e-8, max_iter: 200, warm_start_multipliers: true, backup: ApfParams::default() }
     }
 }
 
@@ -142,7 +144,6 @@ impl LuisNlp {
         let start = Instant::now();
         let mut nlp = StageNlp::new(self.problem(i, obs));
         let mut x = self.shifted_inputs(i);
-        let fallback = x.clone();
         let warm = match (&self.agents[i].last_multipliers, self.params.warm_start_multipliers) {
             (Some((layout, m)), true) if *layout == nlp.layout => Some(Multipliers {
                 g: layout.shift_rows(&m.g),
@@ -155,7 +156,15 @@ impl LuisNlp {
         let sol = ipopt::solve(&mut nlp, &mut x, warm.as_ref(), &opts);
         let ok = sol.status.is_success() && sol.objective.is_finite() && x.iter().all(|v| v.is_finite());
         let b = self.scenario.bounds;
-        let (inputs, status) = if ok { (x, SolveStatus::Converged) } else { (fallback, SolveStatus::Failed) };
+        if !ok {
+            let env = Envelope::from_scenario(&self.scenario);
+            let (input, prediction) = apf::backup(obs, i, &self.agents[i].target, &env, &self.scenario.horizon, &self.params.backup);
+            let agent = &mut self.agents[i];
+            agent.last_multipliers = None;
+            agent.last_inputs = Some(prediction.a.iter().flat_map(|a| a.iter().copied().collect::<Vec<_>>()).collect());
+            return UavPlan { input, prediction, solve_time_s: start.elapsed().as_secs_f64(), iterations: sol.iterations, status: SolveStatus::Failed, objective: f64::NAN };
+        }
+        let (inputs, status) = (x, SolveStatus::Converged);
         // Ipopt may leave the box by its bound relaxation (1e-8): clip what is applied.
         let inputs: Vec<f64> = inputs
             .chunks(3)
