@@ -112,3 +112,28 @@ fn closed_loop_on_the_paper_scenario() {
     assert!(f.min_obstacle_distance >= 0.46, "{f:?}");
     assert_eq!(f.failed, 0, "{f:?}");
 }
+
+#[test]
+fn native_and_ipopt_backends_agree_on_joint_instances() {
+    use crate::ipopt::IpoptSettings;
+    use crate::solver::{BackendKind, Settings};
+    let s = testing::scenario("paper_3uav.toml");
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(11);
+    let start = joint(&s, s.uavs.iter().map(|u| UavState { p: u.position, v: u.velocity }).collect(), crate::obstacle::snapshots(&s.obstacles.iter().map(crate::obstacle::Obstacle::from_spec).collect::<Vec<_>>(), 0.0));
+    let mut instances = vec![start];
+    instances.extend((0..3).map(|_| busy(&mut rng, &s)));
+    for (k, jp) in instances.iter().enumerate() {
+        let objective = |kind: BackendKind| {
+            let mut ws = JointWorkspace::for_problem(jp);
+            let mut backend = kind.build(jp.dim(), Settings::default(), IpoptSettings::default());
+            let mut x = cold_start(jp);
+            let r = backend.solve(&mut JointNlp { jp, ws: &mut ws }, &mut x);
+            (r.objective, r.outcome)
+        };
+        let (native, no) = objective(BackendKind::Native);
+        let (ipopt, io) = objective(BackendKind::Ipopt);
+        assert!(native.is_finite() && ipopt.is_finite(), "instance {k}: {no:?} {io:?}");
+        let rel = (native - ipopt) / ipopt.abs().max(1e-12);
+        assert!(rel <= 1e-3, "instance {k}: native {native} vs ipopt {ipopt} ({rel:.2e})");
+    }
+}
