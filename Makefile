@@ -34,4 +34,4 @@ test: deps
 	$(CARGO) test $(RELEASE) --workspace
 
 bench: deps
-	$(CARGO) bench --locked -p harness --bench dnmpc_step
+	$(CARGO) bench --locked -p harness --bench dnmpc_step --bench planner_step
