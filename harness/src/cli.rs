@@ -3,6 +3,7 @@
 use crate::error::{Error, Result};
 use crate::execute::{execute, ExecuteOptions, Outcome};
 use crate::experiment::Experiment;
+use crate::scenario_gen::{generate, FormationKind, GenSpec};
 use clap::{Parser, Subcommand};
 use planners::nlp::{objective::Workspace, solve_instance, Instance};
 use planners::solver::{Native, Settings};
@@ -46,6 +47,32 @@ enum Command {
     Solve {
         #[arg(long)]
         instance: PathBuf,
+    },
+    /// Write a scenario: N UAVs in a grid or line crossing K seeded random cylinders.
+    Gen {
+        #[arg(long)]
+        uavs: usize,
+        #[arg(long, value_enum, default_value = "grid")]
+        formation: FormationKind,
+        #[arg(long, default_value_t = 0)]
+        obstacles: usize,
+        #[arg(long, default_value_t = 0)]
+        seed: u64,
+        /// Distance between neighbouring UAVs, m.
+        #[arg(long, default_value_t = 0.8)]
+        spacing: f64,
+        /// Rows of a grid (default ⌈√N⌉).
+        #[arg(long)]
+        rows: Option<usize>,
+        /// Communication radius, m (`[communication] radius_m`; default all-to-all).
+        #[arg(long)]
+        radius: Option<f64>,
+        /// Simulated-time cap, s (default twice the flight at v_max plus 20 s).
+        #[arg(long)]
+        time_cap: Option<f64>,
+        /// Output file (default: standard output).
+        #[arg(long)]
+        out: Option<PathBuf>,
     },
 }
 
@@ -111,6 +138,15 @@ fn dispatch(cmd: Command) -> Result<()> {
         Command::Report { experiments, results } => {
             crate::report::write_report(&experiments, &results)?;
             println!("wrote {}", results.join("REPORT.md").display());
+            Ok(())
+        }
+        Command::Gen { uavs, formation, obstacles, seed, spacing, rows, radius, time_cap, out } => {
+            let spec = GenSpec { uavs, formation, obstacles, seed, spacing_m: spacing, rows, radius_m: radius, time_cap_s: time_cap };
+            let text = generate(&spec)?;
+            match out {
+                Some(path) => crate::output::write_atomic(&path, text.as_bytes())?,
+                None => print!("{text}"),
+            }
             Ok(())
         }
         Command::Solve { instance } => {

@@ -12,14 +12,20 @@
 //! a receiver then keeps the last prediction it got, aged. Before anything arrives, a receiver
 //! assumes the sender hovers at its initial state. With d = 0 and no loss this is the ideal
 //! exchange of Algorithm 1.
+//!
+//! With a communication radius (scenario `[communication] radius_m`), sender j reaches only
+//! the receivers within that radius of it at the receiver's control instant (3-D distance
+//! between current positions, found through [`SpatialGrid`]), so a step costs O(n·k) for k
+//! neighbours in range instead of O(n²). Without one every UAV reaches every other.
 
 use planners::dynamics::exact_step;
+use planners::neighbours::SpatialGrid;
 use planners::trajectory::Trajectory;
 use planners::{NeighbourInfo, UavState, Vec3};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use serde::{Deserialize, Serialize};
-use std::collections::VecDeque;
+use std::collections::{HashMap, VecDeque};
 use std::sync::Arc;
 
 /// The `[comm]` section of an experiment file.
@@ -62,8 +68,11 @@ pub struct Communication {
     initial: Vec<UavState>,
     /// Per sender, its recent steps, oldest first.
     history: Vec<VecDeque<Sent>>,
-    /// received[i][j]: the newest broadcast of j that i has received, and its t_b.
-    received: Vec<Vec<Option<(f64, Arc<Trajectory>)>>>,
+    /// received[i][j]: the newest broadcast of j that i has received, and its t_b (only the
+    /// senders i has ever been in range of have an entry).
+    received: Vec<HashMap<usize, (f64, Arc<Trajectory>)>>,
+    /// Communication radius, m; `None` = all-to-all.
+    radius_m: Option<f64>,
     rng: ChaCha8Rng,
 }
 
@@ -77,8 +86,28 @@ impl Communication {
             delta,
             initial: initial.to_vec(),
             history: vec![VecDeque::new(); n],
-            received: vec![vec![None; n]; n],
+            received: vec![HashMap::new(); n],
+            radius_m: None,
             rng: ChaCha8Rng::seed_from_u64(seed ^ 0xC011),
+        }
+    }
+
+    /// Limits delivery to the UAVs within `radius_m` of each other (`None`: all-to-all).
+    pub fn with_radius(mut self, radius_m: Option<f64>) -> Self {
+        self.radius_m = radius_m;
+        self
+    }
+
+    /// For every UAV, the others it exchanges broadcasts with at these states, ascending.
+    /// The relation is symmetric, so `links[j]` are also j's receivers.
+    fn links(&self, states: &[UavState]) -> Vec<Vec<usize>> {
+        let n = self.initial.len();
+        match self.radius_m {
+            None => (0..n).map(|i| (0..n).filter(|&j| j != i).collect()).collect(),
+            Some(r) => {
+                let points: Vec<Vec3> = states.iter().map(|s| s.p).collect();
+                SpatialGrid::new(&points, r).neighbour_lists(r)
+            }
         }
     }
 
@@ -98,25 +127,32 @@ impl Communication {
         }
     }
 
-    /// What each receiver knows of every other UAV at its control instant `t`.
-    pub fn deliver(&mut self, t: f64) -> Vec<Vec<NeighbourInfo>> {
-        let n = self.initial.len();
+    /// What each receiver knows, at its control instant `t`, of the UAVs in range of it
+    /// (every other UAV without a radius), in ascending sender order. `states` are the
+    /// current states, which decide who is in range.
+    pub fn deliver(&mut self, t: f64, states: &[UavState]) -> Vec<Vec<NeighbourInfo>> {
         let tb = (t - self.spec.delay_s).max(0.0);
-        for j in 0..n {
+        let links = self.links(states);
+        for (j, receivers) in links.iter().enumerate() {
+            if receivers.is_empty() {
+                continue;
+            }
             let b = Arc::new(self.broadcast(j, tb));
-            for i in (0..n).filter(|&i| i != j) {
+            for &i in receivers {
                 let lost = self.spec.loss_probability > 0.0 && self.rng.random::<f64>() < self.spec.loss_probability;
                 if !lost {
-                    self.received[i][j] = Some((tb, b.clone()));
+                    self.received[i].insert(j, (tb, b.clone()));
                 }
             }
         }
-        (0..n)
-            .map(|i| {
-                (0..n)
-                    .filter(|&j| j != i)
-                    .map(|j| {
-                        let (tb, traj) = match &self.received[i][j] {
+        links
+            .iter()
+            .enumerate()
+            .map(|(i, senders)| {
+                senders
+                    .iter()
+                    .map(|&j| {
+                        let (tb, traj) = match self.received[i].get(&j) {
                             Some((tb, traj)) => (*tb, (**traj).clone()),
                             None => {
                                 let s = self.initial[j];
@@ -173,12 +209,12 @@ mod tests {
     fn first_broadcast_is_hover_then_the_shifted_plan() {
         let mut s = two();
         let mut c = Communication::new(&s, 4, 0.1, 0.1, CommSpec::default(), 0);
-        let d = c.deliver(0.0);
+        let d = c.deliver(0.0, &s);
         assert_eq!(d[0].len(), 1);
         assert_eq!((d[0][0].id, d[0][0].age_s), (1, 0.0));
         assert!(d[0][0].trajectory.a.iter().all(|a| a.norm() == 0.0));
         step(&mut c, &mut s, 0.0);
-        let d = c.deliver(0.1);
+        let d = c.deliver(0.1, &s);
         // Inputs advanced by one stage, last held, rooted at the sender's current state.
         let ax: Vec<f64> = d[1][0].trajectory.a.iter().map(|a| a.x).collect();
         assert_eq!(ax, vec![1.0, 2.0, 3.0, 3.0]);
@@ -192,10 +228,10 @@ mod tests {
         // 0.025 s delay with Δ = 0.1: not a multiple of Δ.
         let spec = CommSpec { delay_s: 0.025, loss_probability: 0.0 };
         let mut c = Communication::new(&s, 4, 0.1, 0.1, spec, 0);
-        let d = c.deliver(0.0);
+        let d = c.deliver(0.0, &s);
         assert_eq!(d[0][0].age_s, 0.0, "before t = d the initial state is all there is");
         step(&mut c, &mut s, 0.0);
-        let d = c.deliver(0.1);
+        let d = c.deliver(0.1, &s);
         let nb = &d[1][0];
         assert!((nb.age_s - 0.025).abs() < 1e-12, "age {}", nb.age_s);
         // As of t_b = 0.075: UAV 0 had moved 0.1·0.075 along x; the plan was shifted by 0.075
@@ -208,7 +244,7 @@ mod tests {
         let mut c = Communication::new(&s, 4, 0.1, 0.1, spec, 0);
         for k in 0..4 {
             let t = k as f64 * 0.1;
-            let d = c.deliver(t);
+            let d = c.deliver(t, &s);
             let want = if t < 0.175 { t } else { 0.175 };
             assert!((d[0][0].age_s - want).abs() < 1e-12, "t = {t}: age {}", d[0][0].age_s);
             step(&mut c, &mut s, t);
@@ -232,7 +268,7 @@ mod tests {
             (0..200)
                 .map(|k| {
                     let t = k as f64 * 0.1;
-                    let a = c.deliver(t)[0][0].age_s;
+                    let a = c.deliver(t, &s)[0][0].age_s;
                     step(&mut c, &mut s, t);
                     a
                 })

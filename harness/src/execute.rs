@@ -77,13 +77,14 @@ fn up_to_date(dir: &Path, fp: &str) -> bool {
 }
 
 /// One run from its spec.
-fn run_one(spec: &RunSpec, dump: Option<(usize, PathBuf)>) -> Result<(RunRecord, f64)> {
+fn run_one(spec: &RunSpec, dump: Option<(usize, PathBuf)>, record_predictions: bool) -> Result<(RunRecord, f64)> {
     let entry = registry::find(&spec.kind).ok_or_else(|| Error::Run(format!("unknown planner {}", spec.kind)))?;
     let mut planner = (entry.build)(&spec.scenario, &spec.params).map_err(|e| Error::Run(format!("{}: {}", spec.label, e)))?;
-    let opts = RunOptions { seed: spec.seed, comm: spec.comm, dump_instances: dump };
+    let opts = RunOptions { seed: spec.seed, comm: spec.comm, dump_instances: dump, record_predictions };
     let t0 = Instant::now();
     let mut record = run(&spec.scenario, planner.as_mut(), &spec.label, &opts, &mut |_| {})?;
     record.sweep = spec.sweep.clone();
+    record.peak_rss_bytes = crate::rss::peak_rss_bytes();
     Ok((record, t0.elapsed().as_secs_f64()))
 }
 
@@ -100,7 +101,7 @@ pub fn execute(exp: &Experiment, opts: &ExecuteOptions) -> Result<Outcome> {
     let dump = |k: usize, spec: &RunSpec| opts.dump_instances.map(|kk| (kk.max(1), dir.join("instances").join(format!("{}_{k}", spec.label))));
     let done = Mutex::new(());
     let body = |(k, spec): (usize, &RunSpec)| -> Result<(RunRecord, f64)> {
-        let r = run_one(spec, dump(k, spec));
+        let r = run_one(spec, dump(k, spec), exp.record_predictions);
         let _g = done.lock();
         progress.bar.inc(1);
         progress.tick(&spec.label);

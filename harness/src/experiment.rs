@@ -6,6 +6,8 @@
 //! scenario = "scenarios/paper_3uav.toml"  # relative to this file
 //! seed = 0                                # or seeds = [0, 1, 2]: one run per seed
 //! parallel = true                         # runs in parallel across cores (false for timing)
+//! record_predictions = true               # false: no predicted horizons / distance lists in
+//!                                         # steps.parquet (large swarms)
 //!
 //! [comm]                                  # communication model (default: ideal)
 //! delay_s = 0.0
@@ -13,7 +15,8 @@
 //!
 //! [sweep]                                 # one run per value (× seeds × planners)
 //! parameter = "scenario.horizon.segments" # scenario.<path>, planner.<path> or comm.<field>
-//! values = [1, 2, 4, 5, 10, 20]
+//! values = [1, 2, 4, 5, 10, 20]           # or parameter = "scenario" and values = scenario
+//!                                         # files (relative to this file): one run per file
 //!
 //! [[planner]]
 //! kind = "dnmpc"                          # a name from `swarmbench list`
@@ -43,6 +46,8 @@ struct ExperimentFile {
     seeds: Vec<u64>,
     #[serde(default = "yes")]
     parallel: bool,
+    #[serde(default = "yes")]
+    record_predictions: bool,
     #[serde(default)]
     comm: toml::Table,
     #[serde(default)]
@@ -64,9 +69,19 @@ pub struct Sweep {
 }
 
 impl Sweep {
-    /// The summary column holding the swept value: the parameter's last path segment.
+    /// The summary column holding the swept value: the parameter's last path segment, or
+    /// `scenario_file` when whole scenario files are swept (`scenario` holds their names).
     pub fn column(&self) -> &str {
+        if self.swaps_scenario() {
+            return "scenario_file";
+        }
         self.parameter.rsplit('.').next().unwrap_or(&self.parameter)
+    }
+
+    /// Whether the sweep swaps the scenario file (`parameter = "scenario"`) rather than a
+    /// value inside it: how one experiment covers scenarios of different sizes.
+    pub fn swaps_scenario(&self) -> bool {
+        self.parameter == "scenario"
     }
 }
 
@@ -115,6 +130,8 @@ pub struct Experiment {
     /// SHA-256 of the experiment file's bytes.
     pub experiment_sha256: String,
     pub parallel: bool,
+    /// Whether the records keep predicted horizons and distance lists.
+    pub record_predictions: bool,
     pub sweep: Option<Sweep>,
     pub planners: Vec<PlannerSpec>,
     pub runs: Vec<RunSpec>,
@@ -183,13 +200,24 @@ impl Experiment {
                 return Err(bad(format!("planner[{k}].label"), format!("duplicate label `{}`", p.label())));
             }
         }
+        let mut swept_files: Vec<Scenario> = Vec::new();
+        let mut scenario_hash_input = sha256_hex(scenario_text.as_bytes());
         if let Some(sw) = &raw.sweep {
             let root = sw.parameter.split('.').next().unwrap_or("");
-            if !matches!(root, "scenario" | "planner" | "comm") || !sw.parameter.contains('.') {
-                return Err(bad("sweep.parameter".into(), format!("expected `scenario.<path>`, `planner.<path>` or `comm.<field>`, got `{}`", sw.parameter)));
+            if !sw.swaps_scenario() && (!matches!(root, "scenario" | "planner" | "comm") || !sw.parameter.contains('.')) {
+                return Err(bad("sweep.parameter".into(), format!("expected `scenario`, `scenario.<path>`, `planner.<path>` or `comm.<field>`, got `{}`", sw.parameter)));
             }
             if sw.values.is_empty() {
                 return Err(bad("sweep.values".into(), "expected at least one value".into()));
+            }
+            if sw.swaps_scenario() {
+                for (vi, v) in sw.values.iter().enumerate() {
+                    let rel = v.as_str().ok_or_else(|| bad(format!("sweep.values[{vi}]"), format!("expected a scenario file name, got {v}")))?;
+                    let f = file.parent().unwrap_or(Path::new(".")).join(rel);
+                    let text = read_file(&f)?;
+                    swept_files.push(Scenario::from_toml_str(&f, &text)?);
+                    scenario_hash_input.push_str(&sha256_hex(text.as_bytes()));
+                }
             }
         }
         let seeds = if raw.seeds.is_empty() { vec![raw.seed] } else { raw.seeds.clone() };
@@ -204,8 +232,9 @@ impl Experiment {
             let mut planner_override = None;
             if let (Some(sw), Some((vi, v))) = (&raw.sweep, value) {
                 let field = format!("sweep.values[{vi}]");
-                let (root, rest) = sw.parameter.split_once('.').expect("checked above");
+                let (root, rest) = sw.parameter.split_once('.').unwrap_or((sw.parameter.as_str(), ""));
                 match root {
+                    _ if sw.swaps_scenario() => Ok(()),
                     "scenario" => set_path(&mut scen_table, rest, (*v).clone()),
                     "comm" => set_path(&mut comm_table, rest, (*v).clone()),
                     _ => {
@@ -215,7 +244,10 @@ impl Experiment {
                 }
                 .map_err(|e| bad(field, e))?;
             }
-            let run_scenario = if value.is_some() && raw.sweep.as_ref().is_some_and(|s| s.parameter.starts_with("scenario.")) {
+            let swaps = raw.sweep.as_ref().is_some_and(Sweep::swaps_scenario);
+            let run_scenario = if let (true, Some((vi, _))) = (swaps, value) {
+                swept_files[*vi].clone()
+            } else if value.is_some() && raw.sweep.as_ref().is_some_and(|s| s.parameter.starts_with("scenario.")) {
                 let text = toml::to_string(&scen_table).map_err(|e| bad("sweep".into(), e.to_string()))?;
                 Scenario::from_toml_str(&scenario_file, &text).map_err(|e| {
                     let (vi, v) = value.expect("some");
@@ -251,10 +283,12 @@ impl Experiment {
             name: raw.name,
             description: raw.description,
             scenario_file,
-            scenario_sha256: sha256_hex(scenario_text.as_bytes()),
+            // With a scenario sweep, every swept file's bytes decide whether results are current.
+            scenario_sha256: if swept_files.is_empty() { sha256_hex(scenario_text.as_bytes()) } else { sha256_hex(scenario_hash_input.as_bytes()) },
             experiment_sha256: sha256_hex(text.as_bytes()),
             scenario,
             parallel: raw.parallel,
+            record_predictions: raw.record_predictions,
             sweep: raw.sweep,
             planners: raw.planners,
             runs,

@@ -17,5 +17,7 @@ pub mod output;
 pub mod plant;
 pub mod records;
 pub mod report;
+pub mod rss;
 pub mod runner;
+pub mod scenario_gen;
 pub mod tables;

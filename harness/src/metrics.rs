@@ -2,6 +2,7 @@
 
 use crate::records::{RunRecord, StepRecord};
 use crate::tables::{Cell, Row};
+use planners::neighbours::min_pair_distance;
 use planners::{Scenario, UavState};
 
 /// Per-run metrics.
@@ -11,6 +12,7 @@ pub struct Summary {
     /// (column, value) of the swept parameter, written after `planner`.
     pub sweep: Option<(String, Cell)>,
     pub scenario: String,
+    pub n_uavs: usize,
     pub seed: u64,
     pub reached: bool,
     pub t_final_s: f64,
@@ -25,6 +27,9 @@ pub struct Summary {
     pub median_step_time_s: f64,
     pub max_step_time_s: f64,
     pub p99_step_time_s: f64,
+    /// Mean over steps of the wall time of the planner's whole `plan` call (all UAVs).
+    pub avg_step_wall_time_s: f64,
+    pub p99_step_wall_time_s: f64,
     pub min_obstacle_distance: f64,
     /// min over samples of (distance to the axis − that obstacle's safety radius); < 0 is a
     /// violation. Differs from `min_obstacle_distance − r` when radii differ.
@@ -42,6 +47,8 @@ pub struct Summary {
     pub solver_failures: usize,
     pub saturated_inputs: usize,
     pub mean_iterations: f64,
+    /// Peak resident set of the process (VmHWM, MiB) right after the run; NaN if unknown.
+    pub peak_rss_mib: f64,
 }
 
 /// Nearest-rank percentile of sorted values.
@@ -87,9 +94,11 @@ pub fn summarize(run: &RunRecord, scenario: &Scenario) -> Summary {
     let mut min_sep = f64::INFINITY;
     let (mut fe_sum, mut fe_n) = (0.0, 0usize);
     for s in &samples {
+        // Exact, through the spatial grid: O(n) per sample for a swarm in formation.
+        let points: Vec<planners::Vec3> = s.iter().map(|u| u.p).collect();
+        min_sep = min_sep.min(min_pair_distance(&points));
         for (i, si) in s.iter().enumerate() {
             for j in i + 1..s.len() {
-                min_sep = min_sep.min((si.p - s[j].p).norm());
                 if let Some(th) = formation.get(i, j) {
                     fe_sum += (si.p - s[j].p - th).norm_squared();
                     fe_n += 1;
@@ -100,15 +109,15 @@ pub fn summarize(run: &RunRecord, scenario: &Scenario) -> Summary {
     let radii: Vec<f64> = scenario.obstacles.iter().map(|o| o.radius).collect();
     let mut min_clear = f64::INFINITY;
     for r in recs {
-        for (d, rad) in r.obstacle_distances.iter().zip(&radii) {
-            min_obs = min_obs.min(*d);
-            min_clear = min_clear.min(d - rad);
-        }
+        min_obs = min_obs.min(r.min_obstacle_distance);
+        min_clear = min_clear.min(r.min_obstacle_clearance);
     }
     for (d, rad) in final_obstacle_distances(run, scenario).iter().zip(radii.iter().cycle()) {
         min_obs = min_obs.min(*d);
         min_clear = min_clear.min(d - rad);
     }
+    let mut wall: Vec<f64> = recs.chunks(run.n_uavs.max(1)).map(|c| c[0].step_wall_time_s).collect();
+    wall.sort_by(f64::total_cmp);
     let sum_parts = recs.iter().fold(planners::cost::stage::CostParts::default(), |mut acc, r| {
         acc.add(&r.parts.scaled(dt));
         acc
@@ -117,6 +126,7 @@ pub fn summarize(run: &RunRecord, scenario: &Scenario) -> Summary {
         planner: run.planner.clone(),
         sweep: run.sweep.clone(),
         scenario: run.scenario.clone(),
+        n_uavs: run.n_uavs,
         seed: run.seed,
         reached: run.reached,
         t_final_s: run.t_final_s,
@@ -128,6 +138,8 @@ pub fn summarize(run: &RunRecord, scenario: &Scenario) -> Summary {
         median_step_time_s: median(&times),
         max_step_time_s: times.last().copied().unwrap_or(f64::NAN),
         p99_step_time_s: percentile(&times, 99.0),
+        avg_step_wall_time_s: mean(wall.iter().copied()),
+        p99_step_wall_time_s: percentile(&wall, 99.0),
         min_obstacle_distance: min_obs,
         min_obstacle_clearance: min_clear,
         min_inter_uav_distance: min_sep,
@@ -142,6 +154,7 @@ pub fn summarize(run: &RunRecord, scenario: &Scenario) -> Summary {
         solver_failures: recs.iter().filter(|r| r.status.is_failure()).count(),
         saturated_inputs: recs.iter().filter(|r| r.input_saturated).count(),
         mean_iterations: mean(recs.iter().map(|r| r.iterations as f64)),
+        peak_rss_mib: run.peak_rss_bytes.map_or(f64::NAN, |b| b as f64 / (1024.0 * 1024.0)),
     }
 }
 
@@ -166,6 +179,7 @@ impl Summary {
         row.extend(self.sweep.clone());
         row.extend([
             ("scenario".into(), Cell::Str(self.scenario.clone())),
+            i("n_uavs", self.n_uavs),
             i("seed", self.seed as usize),
             ("reached".into(), Cell::Bool(self.reached)),
             f("t_final_s", self.t_final_s),
@@ -177,6 +191,8 @@ impl Summary {
             f("median_step_time_s", self.median_step_time_s),
             f("max_step_time_s", self.max_step_time_s),
             f("p99_step_time_s", self.p99_step_time_s),
+            f("avg_step_wall_time_s", self.avg_step_wall_time_s),
+            f("p99_step_wall_time_s", self.p99_step_wall_time_s),
             f("min_obstacle_distance", self.min_obstacle_distance),
             f("min_obstacle_clearance", self.min_obstacle_clearance),
             f("min_inter_uav_distance", self.min_inter_uav_distance),
@@ -191,6 +207,7 @@ impl Summary {
             i("solver_failures", self.solver_failures),
             i("saturated_inputs", self.saturated_inputs),
             f("mean_iterations", self.mean_iterations),
+            f("peak_rss_mib", self.peak_rss_mib),
         ]);
         row
     }
@@ -221,6 +238,7 @@ pub fn step_rows(run: &RunRecord) -> Vec<Row> {
                 f("phi_c_rad", r.phi_c),
                 f("theta_c_rad", r.theta_c),
                 f("solve_time_s", r.solve_time_s),
+                f("step_wall_time_s", r.step_wall_time_s),
                 ("iterations".into(), Cell::I64(r.iterations as i64)),
                 ("status".into(), Cell::Str(r.status.as_str().into())),
                 f("objective", r.objective),
@@ -229,8 +247,8 @@ pub fn step_rows(run: &RunRecord) -> Vec<Row> {
                 f("j_tgt", r.parts.target),
                 f("j_form", r.parts.formation),
                 f("j_ctrl", r.parts.control),
-                f("min_obstacle_distance", r.obstacle_distances.iter().copied().fold(f64::INFINITY, f64::min)),
-                f("min_neighbour_distance", r.neighbour_distances.iter().copied().fold(f64::INFINITY, f64::min)),
+                f("min_obstacle_distance", r.min_obstacle_distance),
+                f("min_neighbour_distance", r.min_neighbour_distance),
                 ("obstacle_distances".into(), Cell::F64List(r.obstacle_distances.clone())),
                 ("neighbour_distances".into(), Cell::F64List(r.neighbour_distances.clone())),
                 ("pred_x".into(), Cell::F64List(r.prediction.iter().map(|p| p.x).collect())),

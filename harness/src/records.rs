@@ -19,6 +19,9 @@ pub struct StepRecord {
     pub phi_c: f64,
     pub theta_c: f64,
     pub solve_time_s: f64,
+    /// Wall time of the planner's whole `plan` call at this step (all UAVs; the same value in
+    /// every UAV's record of the step).
+    pub step_wall_time_s: f64,
     pub iterations: u32,
     pub status: SolveStatus,
     /// The planner's own objective (penalized for the NMPC planners), NaN if none.
@@ -29,11 +32,19 @@ pub struct StepRecord {
     pub planar_trajectory_cost: f64,
     /// The unweighted parts of J_i(t).
     pub parts: CostParts,
-    /// Horizontal distance to every obstacle's axis, in obstacle order.
+    /// Smallest horizontal distance to an obstacle's axis (∞ without obstacles).
+    pub min_obstacle_distance: f64,
+    /// Smallest (distance to the axis − that obstacle's safety radius).
+    pub min_obstacle_clearance: f64,
+    /// Smallest 3-D distance to a UAV in communication range (∞ if none is).
+    pub min_neighbour_distance: f64,
+    /// Horizontal distance to every obstacle's axis, in obstacle order (empty when the run
+    /// does not record predictions).
     pub obstacle_distances: Vec<f64>,
-    /// 3-D distance to every other UAV, in UAV order, self omitted.
+    /// 3-D distance to every UAV in communication range (every other UAV without a radius),
+    /// in UAV order, self omitted (empty when the run does not record predictions).
     pub neighbour_distances: Vec<f64>,
-    /// Predicted positions at the N + 1 nodes of the plan.
+    /// Predicted positions at the N + 1 nodes of the plan (empty when not recorded).
     pub prediction: Vec<Vec3>,
 }
 
@@ -55,4 +66,7 @@ pub struct RunRecord {
     pub complexity: Complexity,
     /// (column, value) of the experiment's swept parameter, if any.
     pub sweep: Option<(String, crate::tables::Cell)>,
+    /// The process's peak resident set (VmHWM) read right after the run; a high-water mark
+    /// of the whole process, so it covers earlier runs of the same process too.
+    pub peak_rss_bytes: Option<u64>,
 }

@@ -14,14 +14,25 @@ use planners::obstacle::{snapshots, Obstacle};
 use planners::trajectory::Trajectory;
 use planners::{NeighbourInfo, Observation, Planner, Scenario, UavPlan, UavState};
 use std::path::PathBuf;
+use std::time::Instant;
 
 /// Options of one run.
-#[derive(Debug, Clone, Default)]
+#[derive(Debug, Clone)]
 pub struct RunOptions {
     pub seed: u64,
     pub comm: CommSpec,
     /// Write every K-th step's per-UAV NLP instances as JSON into the folder.
     pub dump_instances: Option<(usize, PathBuf)>,
+    /// Keep each step's predicted horizon and per-obstacle/per-neighbour distance lists in
+    /// the records (their minima are always kept). Large swarms turn it off so that the
+    /// records, and steps.parquet, stay O(n) per step with a small constant.
+    pub record_predictions: bool,
+}
+
+impl Default for RunOptions {
+    fn default() -> Self {
+        Self { seed: 0, comm: CommSpec::default(), dump_instances: None, record_predictions: true }
+    }
 }
 
 /// Flies `planner` on `scenario` in closed loop. `progress` receives the simulated time.
@@ -39,7 +50,7 @@ pub fn run(
     let formation = scenario.formation_offsets();
     let obstacles: Vec<Obstacle> = scenario.obstacles.iter().map(Obstacle::from_spec).collect();
     let mut states: Vec<UavState> = scenario.uavs.iter().map(|u| UavState { p: u.position, v: u.velocity }).collect();
-    let mut comm = Communication::new(&states, hz.stages, h, dt, opts.comm, opts.seed);
+    let mut comm = Communication::new(&states, hz.stages, h, dt, opts.comm, opts.seed).with_radius(scenario.communication.radius_m);
     let mut plant = Plant::new(&scenario.disturbance, opts.seed);
     let b = &scenario.bounds;
     let veh = &scenario.vehicle;
@@ -56,9 +67,11 @@ pub fn run(
             break reached;
         }
         let snaps = snapshots(&obstacles, t);
-        let neighbours = comm.deliver(t);
+        let neighbours = comm.deliver(t, &states);
         let obs = Observation { step, time_s: t, states: &states, obstacles: &snaps, neighbours: &neighbours };
+        let started = Instant::now();
         let plans = planner.plan(&obs);
+        let step_wall_time_s = started.elapsed().as_secs_f64();
         check_plans(&plans, n, hz.stages, label)?;
         if let Some((k, dir)) = &opts.dump_instances {
             if step % k == 0 {
@@ -71,6 +84,13 @@ pub fn run(
             let (phi_c, theta_c) = reference_attitude(&input, veh.mass_kg, veh.yaw_rad, veh.gravity_m_s2);
             let parts = plan_cost_parts(&plan.prediction, i, scenario, &formation, &neighbours[i], false);
             let planar = plan_cost_parts(&plan.prediction, i, scenario, &formation, &neighbours[i], true);
+            let obstacle_distances: Vec<f64> = snaps.iter().map(|o| horizontal_distance(&states[i].p, &o.center)).collect();
+            let min_obstacle_distance = obstacle_distances.iter().copied().fold(f64::INFINITY, f64::min);
+            let min_obstacle_clearance = obstacle_distances.iter().zip(&snaps).map(|(d, o)| d - o.radius).fold(f64::INFINITY, f64::min);
+            // The UAVs in range: every other one without a communication radius.
+            let neighbour_distances: Vec<f64> = neighbours[i].iter().map(|nb| (states[i].p - states[nb.id].p).norm()).collect();
+            let min_neighbour_distance = neighbour_distances.iter().copied().fold(f64::INFINITY, f64::min);
+            let keep = opts.record_predictions;
             records.push(StepRecord {
                 step,
                 time_s: t,
@@ -81,15 +101,19 @@ pub fn run(
                 phi_c,
                 theta_c,
                 solve_time_s: plan.solve_time_s,
+                step_wall_time_s,
                 iterations: plan.iterations,
                 status: plan.status,
                 objective: plan.objective,
                 trajectory_cost: parts.weighted(&scenario.weights),
                 planar_trajectory_cost: planar.weighted(&scenario.weights),
                 parts,
-                obstacle_distances: snaps.iter().map(|o| horizontal_distance(&states[i].p, &o.center)).collect(),
-                neighbour_distances: (0..n).filter(|&j| j != i).map(|j| (states[i].p - states[j].p).norm()).collect(),
-                prediction: plan.prediction.p.clone(),
+                min_obstacle_distance,
+                min_obstacle_clearance,
+                min_neighbour_distance,
+                obstacle_distances: if keep { obstacle_distances } else { Vec::new() },
+                neighbour_distances: if keep { neighbour_distances } else { Vec::new() },
+                prediction: if keep { plan.prediction.p.clone() } else { Vec::new() },
             });
         }
         let accels: Vec<Vec3> = records[records.len() - n..].iter().map(|r| r.input + plant.disturbance(t)).collect();
@@ -113,6 +137,7 @@ pub fn run(
         final_states: states,
         complexity: planner.complexity(),
         sweep: None,
+        peak_rss_bytes: None,
     })
 }
 

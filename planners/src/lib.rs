@@ -23,6 +23,7 @@ pub mod ipopt;
 pub mod luis_nlp;
 pub mod luis_qp;
 pub mod hybrid_astar;
+pub mod neighbours;
 pub mod nlp;
 pub mod obstacle;
 pub mod planner;

@@ -5,7 +5,14 @@
 //! predictions, warm-started from its previous solution shifted by Δ, and applies σ_1 for Δ.
 //! Updates are Jacobi by default (every UAV solves on the same broadcasts, "in parallel" as
 //! Algorithm 1 says); the Gauss-Seidel option lets UAV i see the plans UAVs < i made this step.
+//!
+//! Jacobi solves are independent given the broadcasts, so they run on `threads` scoped
+//! threads, each owning a contiguous chunk of the agents (workspace, backend, warm start):
+//! the result is bit-identical to the sequential loop. Each UAV's NLP carries only the
+//! obstacles its horizon can reach ([`reach`]) and the neighbours the runner delivered.
 
+mod parallel;
+pub mod reach;
 mod warm_start;
 
 use crate::apf::{self, ApfParams, Envelope};
@@ -52,6 +59,13 @@ pub struct DnmpcParams {
     pub ipopt: IpoptSettings,
     /// Gains of the APF law applied when a UAV's solve fails at a step (Remark 4).
     pub backup: ApfParams,
+    /// Threads for Jacobi updates: 0 = the machine's available parallelism, 1 = sequential.
+    /// Fewer are used when there are too few UAVs to amortise a thread ([`parallel`]).
+    /// Gauss-Seidel updates are sequential by nature and ignore it.
+    pub threads: usize,
+    /// Give every UAV every obstacle instead of the ones its horizon can reach. Culling is
+    /// exact ([`reach`]); this exists to check that in closed loop.
+    pub all_obstacles: bool,
 }
 
 impl DnmpcParams {
@@ -127,7 +141,11 @@ impl Dnmpc {
             state: obs.states[i],
             target: agent.target,
             neighbours,
-            obstacles: obs.obstacles.to_vec(),
+            obstacles: if self.params.all_obstacles {
+                obs.obstacles.to_vec()
+            } else {
+                reach::reachable_obstacles(obs.obstacles, &obs.states[i], &self.nlp)
+            },
             warm_start,
         }
     }
@@ -138,44 +156,68 @@ fn obs_delta(_obs: &Observation<'_>, nlp: &NlpParams) -> f64 {
     nlp.horizon.control_period_s
 }
 
+/// Everything a UAV's solve reads besides its own agent: shared by the solving threads.
+struct SolveContext<'a> {
+    obs: &'a Observation<'a>,
+    envelope: &'a Envelope,
+    nlp: &'a NlpParams,
+    backup: &'a ApfParams,
+}
+
+impl SolveContext<'_> {
+    /// Solves UAV i's NLP with its own workspace and backend; on failure, the APF backup.
+    /// `solve_time_s` is the wall time of this solve alone.
+    fn solve(&self, i: usize, inst: &Instance, agent: &mut Agent) -> UavPlan {
+        let start = Instant::now();
+        let sol = solve_instance(inst, &mut agent.workspace, agent.backend.as_mut());
+        let solve_time_s = start.elapsed().as_secs_f64();
+        let failed = matches!(sol.report.outcome, Outcome::NonFinite | Outcome::Failed)
+            || !sol.x.iter().all(|x| x.is_finite())
+            || !sol.objective.is_finite();
+        if failed {
+            // Remark 4: a failed solve falls back to the artificial potential field; the
+            // next step starts cold.
+            agent.last = None;
+            let (input, prediction) = apf::backup(self.obs, i, &agent.target, self.envelope, &self.nlp.horizon, self.backup);
+            return UavPlan { input, prediction, solve_time_s, iterations: sol.report.iterations, status: SolveStatus::Failed, objective: sol.objective };
+        }
+        let status = match sol.report.outcome {
+            Outcome::Converged => SolveStatus::Converged,
+            Outcome::MaxIterations => SolveStatus::MaxIterations,
+            _ => SolveStatus::Stalled,
+        };
+        agent.last = Some(sol.x.clone());
+        UavPlan {
+            input: sol.prediction.a[0],
+            prediction: sol.prediction,
+            solve_time_s,
+            iterations: sol.report.iterations,
+            status,
+            objective: sol.objective,
+        }
+    }
+}
+
 impl Planner for Dnmpc {
     fn plan(&mut self, obs: &Observation<'_>) -> Vec<UavPlan> {
         let n = obs.states.len();
         let mut plans: Vec<UavPlan> = Vec::with_capacity(n);
         let mut instances = Vec::with_capacity(n);
-        for i in 0..n {
-            let inst = self.instance(i, obs, &plans);
-            let agent = &mut self.agents[i];
-            let start = Instant::now();
-            let sol = solve_instance(&inst, &mut agent.workspace, agent.backend.as_mut());
-            let solve_time_s = start.elapsed().as_secs_f64();
-            let failed = matches!(sol.report.outcome, Outcome::NonFinite | Outcome::Failed)
-                || !sol.x.iter().all(|x| x.is_finite())
-                || !sol.objective.is_finite();
-            if failed {
-                // Remark 4: a failed solve falls back to the artificial potential field; the
-                // next step starts cold.
-                agent.last = None;
-                let (input, prediction) = apf::backup(obs, i, &agent.target, &self.envelope, &self.nlp.horizon, &self.params.backup);
-                plans.push(UavPlan { input, prediction, solve_time_s, iterations: sol.report.iterations, status: SolveStatus::Failed, objective: sol.objective });
-                instances.push(inst);
-                continue;
+        match self.params.update {
+            UpdateOrder::GaussSeidel => {
+                for i in 0..n {
+                    let inst = self.instance(i, obs, &plans);
+                    let ctx = SolveContext { obs, envelope: &self.envelope, nlp: &self.nlp, backup: &self.params.backup };
+                    plans.push(ctx.solve(i, &inst, &mut self.agents[i]));
+                    instances.push(inst);
+                }
             }
-            let status = match sol.report.outcome {
-                Outcome::Converged => SolveStatus::Converged,
-                Outcome::MaxIterations => SolveStatus::MaxIterations,
-                _ => SolveStatus::Stalled,
-            };
-            agent.last = Some(sol.x.clone());
-            plans.push(UavPlan {
-                input: sol.prediction.a[0],
-                prediction: sol.prediction,
-                solve_time_s,
-                iterations: sol.report.iterations,
-                status,
-                objective: sol.objective,
-            });
-            instances.push(inst);
+            UpdateOrder::Jacobi => {
+                instances = (0..n).map(|i| self.instance(i, obs, &[])).collect();
+                let ctx = SolveContext { obs, envelope: &self.envelope, nlp: &self.nlp, backup: &self.params.backup };
+                let threads = parallel::thread_count(self.params.threads, n);
+                plans = parallel::map_chunks(&mut self.agents, &instances, threads, |i, inst, agent| ctx.solve(i, inst, agent));
+            }
         }
         self.last_instances = instances;
         plans
@@ -212,5 +254,50 @@ mod tests {
         assert_eq!(p.backend(7).name(), "native");
         let e = parse_params::<DnmpcParams>(&toml::toml! { backend = "cplex" }).unwrap_err();
         assert_eq!(e.field, "backend");
+    }
+
+    /// Jacobi steps on 1 and on 3 threads give identical plans (each UAV's solve depends only
+    /// on its own agent and the broadcasts).
+    #[test]
+    fn parallel_jacobi_matches_sequential_bit_for_bit() {
+        use crate::obstacle::{snapshots, Obstacle};
+        use crate::planner::NeighbourInfo;
+        use crate::trajectory::Trajectory;
+        let mut s = crate::testing::scenario("five_uav_line.toml");
+        let base = s.uavs.clone();
+        for k in 1..3 {
+            s.uavs.extend(base.iter().map(|u| {
+                let mut u = u.clone();
+                u.position.x += 10.0 * k as f64;
+                u.target_position.x += 10.0 * k as f64;
+                u
+            }));
+        }
+        let n = s.n_uavs();
+        let build = |threads: usize| Dnmpc::new(&s, DnmpcParams { threads, ..Default::default() }).unwrap();
+        let (mut seq, mut par) = (build(1), build(3));
+        assert_eq!(parallel::thread_count(3, n), 3);
+        let obstacles: Vec<Obstacle> = s.obstacles.iter().map(Obstacle::from_spec).collect();
+        let mut states: Vec<UavState> = s.uavs.iter().map(|u| UavState { p: u.position, v: u.velocity }).collect();
+        let (dt, h) = (s.horizon.control_period_s, s.stage_step_s());
+        for step in 0..15 {
+            let snaps = snapshots(&obstacles, step as f64 * dt);
+            let neighbours: Vec<Vec<NeighbourInfo>> = (0..n)
+                .map(|i| {
+                    (0..n)
+                        .filter(|&j| j != i)
+                        .map(|j| NeighbourInfo { id: j, trajectory: Trajectory::hover(states[j].p, states[j].v, s.horizon.stages, h), age_s: 0.0 })
+                        .collect()
+                })
+                .collect();
+            let obs = Observation { step, time_s: step as f64 * dt, states: &states, obstacles: &snaps, neighbours: &neighbours };
+            let (a, b) = (seq.plan(&obs), par.plan(&obs));
+            for (x, y) in a.iter().zip(&b) {
+                assert_eq!((x.input, &x.prediction, x.iterations, x.status), (y.input, &y.prediction, y.iterations, y.status), "step {step}");
+            }
+            for (st, plan) in states.iter_mut().zip(&a) {
+                (st.p, st.v) = crate::dynamics::exact_step(&st.p, &st.v, &plan.input, dt);
+            }
+        }
     }
 }

@@ -31,6 +31,20 @@ pub struct Scenario {
     /// Additive acceleration disturbance on the plant (none by default).
     #[serde(default)]
     pub disturbance: Disturbance,
+    /// Communication/sensing range (all-to-all by default).
+    #[serde(default)]
+    pub communication: CommunicationRange,
+}
+
+/// Who hears whom. Without a radius every UAV receives every other's broadcast (the paper's
+/// set-up); with one, a UAV receives, and plans against, only the UAVs within `radius_m`
+/// (3-D distance between current positions), so large swarms cost O(n·k), not O(n²).
+#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct CommunicationRange {
+    /// Communication/sensing radius, m (> 0); absent = all-to-all.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub radius_m: Option<f64>,
 }
 
 /// Prediction horizon and its discretisation (paper Section 3.2, eq. 23).

@@ -168,6 +168,9 @@ pub fn scenario(s: &Scenario) -> Check {
     }
     separation(s)?;
     formation(&s.formation, s.uavs.len())?;
+    if let Some(r) = s.communication.radius_m {
+        positive("communication.radius_m", r)?;
+    }
     disturbance(&s.disturbance)
 }
 

@@ -1,0 +1,163 @@
+//! A uniform-grid spatial hash over 3-D points, for "who is within r of whom" in O(n·k).
+//!
+//! Large swarms cannot afford the all-pairs scan the paper's three UAVs allow: communication,
+//! the per-UAV NLPs and the separation metric all only need the points within a radius. Points
+//! are bucketed into cubic cells of side `cell` (chosen ≥ the query radius, so a query visits
+//! the 27 cells around its own); a query returns exactly the points a brute-force scan would,
+//! in ascending index order, so results do not depend on the index (tested against brute
+//! force in `tests`). A k-d tree would serve too; no such crate is a dependency, and a grid is
+//! the simpler structure when the query radius is fixed and the points are roughly uniform.
+
+use crate::geometry::Vec3;
+use std::collections::HashMap;
+
+/// Integer cell coordinates.
+type Cell = (i64, i64, i64);
+
+/// Points bucketed by cell.
+#[derive(Debug, Clone)]
+pub struct SpatialGrid<'a> {
+    points: &'a [Vec3],
+    cell: f64,
+    cells: HashMap<Cell, Vec<usize>>,
+}
+
+impl<'a> SpatialGrid<'a> {
+    /// Buckets `points` into cells of side `cell` (> 0, finite; clamped to at least 1e-9).
+    pub fn new(points: &'a [Vec3], cell: f64) -> Self {
+        let cell = if cell.is_finite() { cell.max(1e-9) } else { f64::MAX };
+        let mut cells: HashMap<Cell, Vec<usize>> = HashMap::with_capacity(points.len());
+        for (i, p) in points.iter().enumerate() {
+            cells.entry(key(p, cell)).or_default().push(i);
+        }
+        Self { points, cell, cells }
+    }
+
+    /// Indices of the points within `r` (3-D, inclusive) of `p`, ascending. Exact for any `r`;
+    /// visits (2·⌈r/cell⌉ + 1)³ cells.
+    pub fn within(&self, p: &Vec3, r: f64) -> Vec<usize> {
+        let mut out = Vec::new();
+        let reach = (r / self.cell).ceil().max(0.0) as i64;
+        let (cx, cy, cz) = key(p, self.cell);
+        for dx in -reach..=reach {
+            for dy in -reach..=reach {
+                for dz in -reach..=reach {
+                    if let Some(ids) = self.cells.get(&(cx + dx, cy + dy, cz + dz)) {
+                        out.extend(ids.iter().copied().filter(|&j| (self.points[j] - p).norm() <= r));
+                    }
+                }
+            }
+        }
+        out.sort_unstable();
+        out
+    }
+
+    /// For every point i, the other points within `r` of it, ascending (i excluded).
+    pub fn neighbour_lists(&self, r: f64) -> Vec<Vec<usize>> {
+        (0..self.points.len())
+            .map(|i| {
+                let mut v = self.within(&self.points[i], r);
+                v.retain(|&j| j != i);
+                v
+            })
+            .collect()
+    }
+}
+
+fn key(p: &Vec3, cell: f64) -> Cell {
+    let k = |x: f64| (x / cell).floor() as i64;
+    (k(p.x), k(p.y), k(p.z))
+}
+
+/// The exact minimum 3-D distance between two distinct points (∞ for fewer than two).
+///
+/// Bucketing at a cutoff c finds every pair closer than c; if none is, the cutoff doubles.
+/// The first cutoff is a typical spacing (the side of a cube holding one point on average in
+/// the bounding box), so a swarm in formation settles in one or two passes.
+pub fn min_pair_distance(points: &[Vec3]) -> f64 {
+    if points.len() < 2 {
+        return f64::INFINITY;
+    }
+    let (lo, hi) = points.iter().fold((points[0], points[0]), |(lo, hi), p| (lo.inf(p), hi.sup(p)));
+    let extent = hi - lo;
+    let diag = extent.norm();
+    if diag == 0.0 || !diag.is_finite() {
+        // All points coincide (distance 0) or a coordinate is not finite: scan directly.
+        return brute_min(points);
+    }
+    let volume: f64 = extent.iter().map(|e| e.max(diag * 1e-3)).product();
+    let mut cutoff = (volume / points.len() as f64).cbrt().max(diag * 1e-6);
+    loop {
+        let grid = SpatialGrid::new(points, cutoff);
+        let mut best = f64::INFINITY;
+        for (i, p) in points.iter().enumerate() {
+            for j in grid.within(p, cutoff) {
+                if j > i {
+                    best = best.min((points[j] - p).norm());
+                }
+            }
+        }
+        if best <= cutoff || cutoff > diag {
+            return best;
+        }
+        cutoff *= 2.0;
+    }
+}
+
+fn brute_min(points: &[Vec3]) -> f64 {
+    let mut best = f64::INFINITY;
+    for i in 0..points.len() {
+        for j in i + 1..points.len() {
+            best = best.min((points[i] - points[j]).norm());
+        }
+    }
+    best
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use rand::{Rng, SeedableRng};
+    use rand_chacha::ChaCha8Rng;
+
+    fn cloud(rng: &mut ChaCha8Rng, n: usize, extent: f64) -> Vec<Vec3> {
+        (0..n).map(|_| Vec3::new(rng.random_range(-extent..extent), rng.random_range(-extent..extent), rng.random_range(0.0..extent * 0.2))).collect()
+    }
+
+    #[test]
+    fn neighbour_lists_match_brute_force_on_random_clouds() {
+        let mut rng = ChaCha8Rng::seed_from_u64(7);
+        for trial in 0..60 {
+            let n = rng.random_range(1..300);
+            let extent = rng.random_range(0.5..30.0);
+            let pts = cloud(&mut rng, n, extent);
+            let r = rng.random_range(0.05..5.0);
+            // Cells smaller, equal and larger than the radius must all give the same answer.
+            let cell = r * [0.3, 1.0, 2.5][trial % 3];
+            let lists = SpatialGrid::new(&pts, cell).neighbour_lists(r);
+            for i in 0..n {
+                let brute: Vec<usize> = (0..n).filter(|&j| j != i && (pts[j] - pts[i]).norm() <= r).collect();
+                assert_eq!(lists[i], brute, "trial {trial}, point {i}");
+            }
+        }
+    }
+
+    #[test]
+    fn min_pair_distance_is_exact() {
+        let mut rng = ChaCha8Rng::seed_from_u64(11);
+        for _ in 0..60 {
+            let n = rng.random_range(2..400);
+            let extent = rng.random_range(0.1..100.0);
+            let mut pts = cloud(&mut rng, n, extent);
+            if rng.random_bool(0.2) {
+                let k = rng.random_range(0..n);
+                pts.push(pts[k]); // a duplicate point: distance 0
+            }
+            assert_eq!(min_pair_distance(&pts), brute_min(&pts));
+        }
+        assert_eq!(min_pair_distance(&[Vec3::zeros()]), f64::INFINITY);
+        // Two far clusters: the first cutoff finds nothing, doubling must.
+        let pts = [Vec3::zeros(), Vec3::new(1000.0, 0.0, 0.0), Vec3::new(1000.0, 3.0, 0.0)];
+        assert_eq!(min_pair_distance(&pts), 3.0);
+    }
+}
