@@ -70,6 +70,9 @@ pub fn write(dir: &Path, exp: &Experiment, scenarios: &[Scenario], runs: &[RunRe
         return write_run_figures(dir, &exp.scenario, runs);
     };
     let mut out = Vec::new();
+    if summaries.iter().any(|s| s.n_uavs != summaries[0].n_uavs) {
+        return scaling(dir, exp, summaries);
+    }
     let column = sweep.column();
     let numeric = summaries.iter().all(|s| matches!(&s.sweep, Some((_, Cell::F64(_)))));
     if numeric {
@@ -105,4 +108,21 @@ pub fn write(dir: &Path, exp: &Experiment, scenarios: &[Scenario], runs: &[RunRe
     out.extend(cost_and_formation(&dir.join("cost_formation"), &format!("{}: trajectory cost and formation error", exp.name), &chosen, &scenario.formation_offsets())?);
     out.extend(trajectories_xy(&dir.join("trajectories_xy"), &format!("{}: x-y paths", exp.name), &chosen, scenario)?);
     Ok(out)
+}
+
+/// A sweep over swarm sizes: per-UAV and whole-swarm step times against n, log-log.
+fn scaling(dir: &Path, exp: &Experiment, summaries: &[Summary]) -> Result<Vec<PathBuf>> {
+    let pts = |f: &dyn Fn(&Summary) -> f64| -> Vec<(f64, f64)> { summaries.iter().map(|s| (s.n_uavs as f64, f(s))).collect() };
+    let named = |name: &str, f: &dyn Fn(&Summary) -> f64| NamedSeries { name: name.into(), points: pts(f) };
+    let panels = [
+        SeriesPanel {
+            y_label: "per-UAV solve time (s)".into(),
+            series: vec![named("mean", &|s| s.avg_step_time_s), named("median", &|s| s.median_step_time_s), named("p99", &|s| s.p99_step_time_s)],
+        },
+        SeriesPanel {
+            y_label: "whole-swarm step wall time (s)".into(),
+            series: vec![named("mean", &|s| s.avg_step_wall_time_s), named("p99", &|s| s.p99_step_wall_time_s)],
+        },
+    ];
+    xy_series(&dir.join("scaling"), &format!("{}: step time against swarm size", exp.name), "number of UAVs n", &panels, true)
 }

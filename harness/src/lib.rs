@@ -19,6 +19,8 @@ pub mod output;
 pub mod plant;
 pub mod records;
 pub mod report;
+pub mod rss;
 pub mod runner;
 pub mod shard;
+pub mod scenario_gen;
 pub mod tables;
