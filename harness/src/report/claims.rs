@@ -28,6 +28,7 @@ pub fn verdict(name: &str, t: &SummaryTable, others: &dyn Fn(&str) -> Option<Sum
         "packet_loss" => packet_loss(t),
         "table2" => table2(t),
         "hybrid_astar_planar" => hybrid_astar(t),
+        "scaling" => scaling(t),
         _ => Verdict { paper: "(beyond the paper)".into(), ..Verdict::default() },
     }
 }
@@ -291,6 +292,40 @@ fn hybrid_astar(t: &SummaryTable) -> Verdict {
                 "Both collision-free (obstacle radius 0.5 − 0.03, ξ_pr): {}.",
                 yes(["dnmpc", "hybrid_astar"].iter().all(|l| g(l, "min_obstacle_distance") >= 0.47 && g(l, "min_inter_uav_distance") >= 0.35))
             ),
+        ],
+    }
+}
+
+fn scaling(t: &SummaryTable) -> Verdict {
+    let n = t.f64s("n_uavs");
+    let at = |col: &str, k: f64| n.iter().position(|x| *x == k).map(|i| t.f64s(col)[i]).unwrap_or(f64::NAN);
+    let spread = |col: &str| {
+        let v: Vec<f64> = t.f64s(col).into_iter().filter(|x| x.is_finite()).collect();
+        v.iter().copied().fold(f64::NEG_INFINITY, f64::max) / v.iter().copied().fold(f64::INFINITY, f64::min)
+    };
+    let s100 = at("avg_step_wall_time_s", 100.0);
+    let s1000 = at("avg_step_wall_time_s", 1000.0);
+    Verdict {
+        paper: "Beyond the paper, which argues that DNMPC's per-UAV cost does not grow with the swarm (0.0385 s for five UAVs vs 0.0441 s for three). Targets on this 2-core machine: whole-swarm step ≤ 20 ms for 100 UAVs and ≤ 200 ms for 1000, per-UAV time flat within 2× from 3 to 1000.".into(),
+        comparison: String::new(),
+        claims: vec![
+            format!("Whole-swarm step ≤ 20 ms for 100 UAVs: {} (mean {} s).", yes(s100 <= 0.020), fmt_num(s100)),
+            format!("Whole-swarm step ≤ 200 ms for 1000 UAVs: {} (mean {} s).", yes(s1000 <= 0.200), fmt_num(s1000)),
+            format!(
+                "Per-UAV solve time flat within 2× from n = 3 to 1000: mean {} (max/min {:.2}), median {} (max/min {:.2}).",
+                yes(spread("avg_step_time_s") <= 2.0),
+                spread("avg_step_time_s"),
+                yes(spread("median_step_time_s") <= 2.0),
+                spread("median_step_time_s")
+            ),
+            format!(
+                "Separation kept in every run: {} (min {}); runs reaching their goals within the time cap: {} of {}.",
+                yes(t.f64s("min_inter_uav_distance").iter().all(|d| *d >= 0.35)),
+                fmt_num(t.f64s("min_inter_uav_distance").into_iter().fold(f64::INFINITY, f64::min)),
+                t.strs("reached").iter().filter(|r| *r == "true").count(),
+                t.height()
+            ),
+            format!("Peak RSS (process high-water mark, MiB) per n = {}: {}.", list(&n), list(&t.f64s("peak_rss_mib"))),
         ],
     }
 }
