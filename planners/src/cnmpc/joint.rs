@@ -151,13 +151,5 @@ pub fn evaluate(jp: &Joint, x: &[f64], need: Need, ws: &mut JointWorkspace) -> f
         }
     }
     ws.stage = st;
-    let (value, d1, d2) = crate::cost::omega::omega_cost(&jp.params.penalty, omega);
-    total += value;
-    if need >= Need::Gradient {
-        ws.grad[iw] += d1;
-    }
-    if need >= Need::Hessian {
-        ws.hess[(iw, iw)] += d2;
-    }
-    total
+    total + crate::cost::omega::add_omega_cost(&jp.params.penalty, omega, iw, need, &mut ws.grad, &mut ws.hess)
 }

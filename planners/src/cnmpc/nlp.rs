@@ -21,14 +21,7 @@ impl BoxProblem for JointNlp<'_> {
     }
 
     fn bounds(&self, lower: &mut [f64], upper: &mut [f64]) {
-        let b = &self.jp.params.bounds;
-        let iw = self.jp.omega_index();
-        for i in 0..iw {
-            lower[i] = b.a_min[i % 3];
-            upper[i] = b.a_max[i % 3];
-        }
-        lower[iw] = self.jp.params.penalty.omega_min;
-        upper[iw] = self.jp.params.penalty.omega_max;
+        self.jp.params.box_bounds(self.jp.omega_index() / 3, lower, upper);
     }
 
     fn eval(&mut self, x: &[f64], need: Need, grad: &mut [f64], hess: &mut DMatrix<f64>) -> f64 {

@@ -11,6 +11,27 @@ pub fn omega_cost(pen: &Penalty, omega: f64) -> (f64, f64, f64) {
     (d * w2 * omega * omega, d * b * w2 * omega, d * b * (b - 1.0) * w2)
 }
 
+/// Adds δ·ω^β to an objective whose variable `iw` is ω: returns the value, and with `need`
+/// adds its derivatives to `grad[iw]` and `hess[(iw, iw)]`. Shared by the per-UAV and the
+/// joint NLPs.
+pub fn add_omega_cost(
+    pen: &Penalty,
+    omega: f64,
+    iw: usize,
+    need: super::Need,
+    grad: &mut nalgebra::DVector<f64>,
+    hess: &mut nalgebra::DMatrix<f64>,
+) -> f64 {
+    let (value, d1, d2) = omega_cost(pen, omega);
+    if need >= super::Need::Gradient {
+        grad[iw] += d1;
+    }
+    if need >= super::Need::Hessian {
+        hess[(iw, iw)] += d2;
+    }
+    value
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

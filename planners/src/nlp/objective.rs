@@ -145,15 +145,7 @@ pub fn evaluate(inst: &Instance, x: &[f64], need: Need, ws: &mut Workspace) -> f
         }
         (p, v) = euler_step(&p, &v, &a, h);
     }
-    let (value, d1, d2) = cost::omega::omega_cost(&inst.params.penalty, omega);
-    total += value;
-    if need >= Need::Gradient {
-        ws.grad[iw] += d1;
-    }
-    if need >= Need::Hessian {
-        ws.hess[(iw, iw)] += d2;
-    }
-    total
+    total + cost::omega::add_omega_cost(&inst.params.penalty, omega, iw, need, &mut ws.grad, &mut ws.hess)
 }
 
 /// Maps one stage's derivatives in (p, v, a, ω) to x through the sensitivities, scaled by h.

@@ -39,6 +39,18 @@ impl NlpParams {
         3 * self.horizon.segments + 1
     }
 
+    /// Box bounds of a variable vector of `segments` σ_k (3 each, the acceleration box) followed
+    /// by ω ([ω_min, ω_max]); a joint problem passes the segments of all its UAVs.
+    pub fn box_bounds(&self, segments: usize, lower: &mut [f64], upper: &mut [f64]) {
+        let b = &self.bounds;
+        for i in 0..3 * segments {
+            lower[i] = b.a_min[i % 3];
+            upper[i] = b.a_max[i % 3];
+        }
+        lower[3 * segments] = self.penalty.omega_min;
+        upper[3 * segments] = self.penalty.omega_max;
+    }
+
     /// The same rules as a scenario file's sections.
     pub fn validate(&self, prefix: &str) -> Result<(), FieldError> {
         let re = |e: FieldError| FieldError::new(format!("{prefix}{}", e.field), e.reason);

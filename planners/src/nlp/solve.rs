@@ -25,16 +25,7 @@ impl BoxProblem for UavNlp<'_> {
     }
 
     fn bounds(&self, lower: &mut [f64], upper: &mut [f64]) {
-        let b = &self.inst.params.bounds;
-        let m = self.inst.params.horizon.segments;
-        for k in 0..m {
-            for ax in 0..3 {
-                lower[3 * k + ax] = b.a_min[ax];
-                upper[3 * k + ax] = b.a_max[ax];
-            }
-        }
-        lower[3 * m] = self.inst.params.penalty.omega_min;
-        upper[3 * m] = self.inst.params.penalty.omega_max;
+        self.inst.params.box_bounds(self.inst.params.horizon.segments, lower, upper);
     }
 
     fn eval(&mut self, x: &[f64], need: Need, grad: &mut [f64], hess: &mut DMatrix<f64>) -> f64 {
