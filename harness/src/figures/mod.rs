@@ -8,7 +8,10 @@
 
 pub mod attitude;
 pub mod backends;
+pub mod bands;
+pub mod box_plot;
 pub mod budget;
+pub mod categorical;
 pub mod compute_time;
 pub mod cost;
 pub mod data;
@@ -18,6 +21,7 @@ pub mod legend;
 pub mod marks;
 pub mod mismatch;
 pub mod panel;
+pub mod rate_bars;
 pub mod run_series;
 pub mod scene;
 pub mod series;
@@ -27,10 +31,13 @@ pub mod trajectories_3d;
 pub mod trajectories_xy;
 
 pub use attitude::attitude;
+pub use bands::{band_lines, BandPanel, BandPoint, BandSeries};
+pub use box_plot::{box_plots, BoxGroup, BoxPanel, BoxStats};
 pub use compute_time::compute_time;
 pub use cost::cost_and_formation;
 pub use distances::distances;
 pub use mismatch::{mismatch, MismatchRun};
+pub use rate_bars::{rate_bars, RateBar};
 pub use series::{xy_series, NamedSeries, SeriesPanel};
 pub use states::states_per_axis;
 pub use trajectories_3d::trajectories_3d;

@@ -67,6 +67,18 @@ impl RefLine {
     }
 }
 
+/// A translucent band between a lower and an upper line (an interval around a series), in the
+/// colour of the series it belongs to; it has no legend row of its own.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Band {
+    pub colour: RGBColor,
+    /// (x, lower, upper), x ascending.
+    pub points: Vec<(f64, f64, f64)>,
+}
+
+/// Opacity of interval bands: light enough that overlapping bands of two series stay readable.
+const BAND_ALPHA: f64 = 0.18;
+
 /// A panel: axes with units, series, reference lines.
 #[derive(Debug, Clone, PartialEq, Default)]
 pub struct Panel {
@@ -75,6 +87,8 @@ pub struct Panel {
     pub x_label: String,
     pub y_label: String,
     pub series: Vec<Series>,
+    /// Interval bands, drawn under the series.
+    pub bands: Vec<Band>,
     pub refs: Vec<RefLine>,
     pub x_scale: Scale,
     pub y_scale: Scale,
@@ -123,7 +137,8 @@ impl Panel {
     fn y_range(&self) -> (f64, f64) {
         let ys = self.series.iter().flat_map(|s| s.points.iter().map(|p| p.1));
         let refs = self.refs.iter().flat_map(|r| r.values.iter().copied());
-        padded(finite_range(ys.chain(refs).filter(|y| self.visible(*y, self.y_scale))), self.y_scale, 0.06)
+        let bands = self.bands.iter().flat_map(|b| b.points.iter().flat_map(|p| [p.1, p.2]));
+        padded(finite_range(ys.chain(refs).chain(bands).filter(|y| self.visible(*y, self.y_scale))), self.y_scale, 0.06)
     }
 }
 
@@ -211,7 +226,7 @@ pub fn draw<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, panel: &Panel, le
 }
 
 /// A log axis over [lo, hi] with the ticks of [`log_ticks`].
-fn log_axis(lo: f64, hi: f64) -> WithKeyPoints<LogCoord<f64>> {
+pub(crate) fn log_axis(lo: f64, hi: f64) -> WithKeyPoints<LogCoord<f64>> {
     let (labelled, grid) = log_ticks(lo, hi);
     (lo..hi).log_scale().with_key_points(labelled).with_light_points(grid)
 }
@@ -238,6 +253,20 @@ where
     let xr = chart.x_range();
     mesh(&mut chart, (&panel.x_label, panel.x_scale), (&panel.y_label, panel.y_scale))?;
     let area = chart.plotting_area();
+    for b in &panel.bands {
+        let pts: Vec<(f64, f64, f64)> = b
+            .points
+            .iter()
+            .copied()
+            .filter(|(x, lo, hi)| {
+                panel.visible(*x, panel.x_scale) && panel.visible(*lo, panel.y_scale) && panel.visible(*hi, panel.y_scale)
+            })
+            .collect();
+        if pts.len() >= 2 {
+            let outline: Vec<(f64, f64)> = pts.iter().map(|p| (p.0, p.1)).chain(pts.iter().rev().map(|p| (p.0, p.2))).collect();
+            area.draw(&Polygon::new(outline, b.colour.mix(BAND_ALPHA).filled()))?;
+        }
+    }
     for r in &panel.refs {
         for v in r.values.iter().filter(|v| panel.visible(**v, panel.y_scale)) {
             marks::path(area, vec![(xr.start, *v), (xr.end, *v)], SeriesStyle::reference())?;
@@ -301,9 +330,25 @@ where
     X: Ranged<ValueType = f64> + ValueFormatter<f64>,
     Y: Ranged<ValueType = f64> + ValueFormatter<f64>,
 {
-    let (xr, yr) = (chart.x_range(), chart.y_range());
-    let (xspan, yspan) = (xr.end - xr.start, yr.end - yr.start);
-    let xfmt = |v: &f64| tick_label(*v, xspan, xs);
+    let xspan = chart.x_range().end - chart.x_range().start;
+    let xfmt = move |v: &f64| tick_label(*v, xspan, xs);
+    mesh_with_x_ticks(chart, (x_label, &xfmt, 8), (y_label, ys))
+}
+
+/// [`mesh`] with the x ticks' text and count given: the categorical axes of box plots and
+/// bar charts name their categories instead of printing numbers.
+pub fn mesh_with_x_ticks<DB, X, Y>(
+    chart: &mut ChartContext<'_, DB, Cartesian2d<X, Y>>,
+    (x_label, xfmt, x_ticks): (&str, &dyn Fn(&f64) -> String, usize),
+    (y_label, ys): (&str, Scale),
+) -> Result<()>
+where
+    DB: DrawingBackend,
+    X: Ranged<ValueType = f64> + ValueFormatter<f64>,
+    Y: Ranged<ValueType = f64> + ValueFormatter<f64>,
+{
+    let yr = chart.y_range();
+    let yspan = yr.end - yr.start;
     let yfmt = |v: &f64| tick_label(*v, yspan, ys);
     chart
         .configure_mesh()
@@ -311,9 +356,9 @@ where
         .y_desc(y_label)
         .axis_desc_style(style::text(style::size::AXIS_LABEL))
         .label_style(style::text(style::size::TICK))
-        .x_label_formatter(&xfmt)
+        .x_label_formatter(xfmt)
         .y_label_formatter(&yfmt)
-        .x_labels(8)
+        .x_labels(x_ticks)
         .y_labels(6)
         .max_light_lines(1)
         .light_line_style(RGBColor(240, 240, 240))

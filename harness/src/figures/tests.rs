@@ -327,3 +327,82 @@ fn path_simplification_keeps_ends_and_visible_wiggles_only() {
     let kept = marks::simplify(crawl, px);
     assert!(kept.windows(2).all(|w| (w[1].0 - w[0].0).abs().max((w[1].1 - w[0].1).abs()) >= 3), "{kept:?}");
 }
+
+#[test]
+fn quartiles_are_numpy_s_linear_interpolation() {
+    // numpy.percentile([1, 2, 3, 4], [25, 50, 75]) = [1.75, 2.5, 3.25] (NumPy's default "linear").
+    let v = [1.0, 2.0, 3.0, 4.0];
+    assert_eq!([box_plot::quantile(&v, 0.25), box_plot::quantile(&v, 0.5), box_plot::quantile(&v, 0.75)], [1.75, 2.5, 3.25]);
+    assert!(box_plot::quantile(&[], 0.5).is_nan());
+    assert_eq!(box_plot::quantile(&[7.0], 0.9), 7.0);
+}
+
+#[test]
+fn box_stats_put_points_beyond_1_5_iqr_outside_the_whiskers_and_skip_missing_values() {
+    let b = BoxStats::of(&[1.0, 2.0, 3.0, 4.0, 5.0, 100.0, f64::NAN]).expect("finite values");
+    assert_eq!(b.n, 6, "the NaN is left out");
+    assert_eq!((b.q1, b.median, b.q3), (2.25, 3.5, 4.75));
+    assert_eq!(b.outliers, vec![100.0]);
+    assert_eq!((b.whisker_lo, b.whisker_hi), (1.0, 5.0));
+    assert!(BoxStats::of(&[f64::NAN, f64::INFINITY]).is_none());
+    // Skewed: q3 = 2.225e-4 lies above every value inside the fences; the whisker stops at q3.
+    let b = BoxStats::of(&[1e-5, 2e-5, 3e-5, 8e-4]).unwrap();
+    assert_eq!(b.outliers, vec![8e-4]);
+    assert_eq!(b.whisker_hi, b.q3);
+}
+
+#[test]
+fn box_plots_name_each_group_with_its_n_and_draw_log_axes() {
+    let d = tempfile::tempdir().unwrap();
+    let stem = d.path().join("box");
+    let groups = vec![
+        BoxGroup { label: "dnmpc".into(), values: vec![1e-5, 2e-5, 3e-5, 8e-4] },
+        BoxGroup { label: "luis_nlp".into(), values: vec![0.01, 0.02, f64::NAN] },
+        BoxGroup { label: "none".into(), values: vec![] },
+    ];
+    let panels = [
+        BoxPanel { y_label: "compute time per UAV (s)".into(), y_scale: panel::Scale::Log, groups: groups.clone() },
+        BoxPanel { y_label: "cost".into(), y_scale: panel::Scale::Linear, groups },
+    ];
+    let files = box_plots(&stem, "over 4 layouts", "planner", &panels).unwrap();
+    assert_eq!(files.len(), 2);
+    let s = svg(&stem);
+    assert_texts(
+        &s,
+        &["over 4 layouts", "planner", "compute time per UAV (s)", "cost", "dnmpc (n = 4)", "luis_nlp (n = 2)", "none (n = 0)"],
+    );
+    assert_eq!(png_size(&stem.with_extension("png")), svg_size(&s));
+}
+
+#[test]
+fn rate_bars_show_the_count_and_the_interval() {
+    let d = tempfile::tempdir().unwrap();
+    let stem = d.path().join("rates");
+    let bars = [
+        RateBar { label: "dnmpc".into(), count: 47, trials: 48, lo: 0.89, hi: 0.996 },
+        RateBar { label: "empty".into(), count: 0, trials: 0, lo: 0.0, hi: 1.0 },
+    ];
+    rate_bars(&stem, "success", "planner", "success rate (%)", &bars).unwrap();
+    let s = svg(&stem);
+    assert_texts(&s, &["success", "success rate (%)", "47 / 48", "dnmpc", "empty"]);
+    assert_eq!(texts(&s, "0 / 0"), 0, "a planner without trials gets no bar");
+}
+
+#[test]
+fn band_lines_draw_one_band_per_series_under_its_median_line() {
+    let d = tempfile::tempdir().unwrap();
+    let stem = d.path().join("bands");
+    let line = |name: &str, off: f64| BandSeries {
+        name: name.into(),
+        points: [4.0, 1.0, 2.0].iter().map(|&x| BandPoint { x, mid: x + off, lo: x + off - 0.5, hi: x + off + 0.5 }).collect(),
+    };
+    let p = BandPanel {
+        y_label: "average trajectory cost".into(),
+        y_scale: panel::Scale::Linear,
+        series: vec![line("dnmpc", 0.0), line("cnmpc", 3.0)],
+    };
+    band_lines(&stem, "cost against M", "M (segments)", panel::Scale::Linear, &[p]).unwrap();
+    let s = svg(&stem);
+    assert_texts(&s, &["cost against M", "M (segments)", "average trajectory cost", "dnmpc", "cnmpc"]);
+    assert_eq!(s.matches("<polygon").count(), 2, "one band per series");
+}
