@@ -335,11 +335,14 @@ where
     mesh_with_x_ticks(chart, (x_label, &xfmt, 8), (y_label, ys))
 }
 
+/// The text of a tick at a value.
+pub type TickText<'a> = &'a dyn Fn(&f64) -> String;
+
 /// [`mesh`] with the x ticks' text and count given: the categorical axes of box plots and
 /// bar charts name their categories instead of printing numbers.
 pub fn mesh_with_x_ticks<DB, X, Y>(
     chart: &mut ChartContext<'_, DB, Cartesian2d<X, Y>>,
-    (x_label, xfmt, x_ticks): (&str, &dyn Fn(&f64) -> String, usize),
+    (x_label, xfmt, x_ticks): (&str, TickText<'_>, usize),
     (y_label, ys): (&str, Scale),
 ) -> Result<()>
 where
