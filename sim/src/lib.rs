@@ -14,6 +14,7 @@ pub mod error;
 pub mod export;
 pub mod external;
 pub mod metrics;
+pub mod outcome;
 pub mod plant;
 pub mod records;
 pub mod registry;

@@ -1,6 +1,7 @@
 //! The summary row of a run (definitions in ERRATA, "Metrics", and the README's column list).
 
 use crate::cell::{Cell, Row};
+use crate::outcome::{classify, Outcome, OutcomeFacts};
 use crate::records::{RunRecord, StepRecord};
 use planners::neighbours::min_pair_distance;
 use planners::{Scenario, UavState};
@@ -17,10 +18,15 @@ pub struct Summary {
     pub n_uavs: usize,
     pub seed: u64,
     pub reached: bool,
+    /// success, collision, timeout or solver_failure ([`crate::outcome`]).
+    pub outcome: Outcome,
     pub t_final_s: f64,
     pub steps: usize,
-    /// Mean over steps and UAVs of J_i(t).
+    /// Mean over steps and UAVs of J_i(t), each plan against the broadcasts its UAV saw.
     pub avg_trajectory_cost: f64,
+    /// Mean over steps and UAVs of J_i(t) against the committed joint plan: each plan against
+    /// the plans the other UAVs made at the same step (`StepRecord::joint_plan_cost`).
+    pub avg_joint_plan_cost: f64,
     /// Σ_k J_i(t_k)·Δ, averaged over UAVs.
     pub accumulated_trajectory_cost: f64,
     /// Mean of J_i(t) with the z components dropped.
@@ -146,6 +152,7 @@ pub fn summarize(run: &RunRecord, scenario: &Scenario) -> Summary {
         acc
     });
     let tracking = crate::tracking::summary(run);
+    let outcome = classify(&OutcomeFacts::of(run, min_sep, min_clear, scenario.safety.xi_pr));
     Summary {
         run: run.run_index,
         planner: run.planner.clone(),
@@ -154,9 +161,11 @@ pub fn summarize(run: &RunRecord, scenario: &Scenario) -> Summary {
         n_uavs: run.n_uavs,
         seed: run.seed,
         reached: run.reached,
+        outcome,
         t_final_s: run.t_final_s,
         steps: run.steps,
         avg_trajectory_cost: mean(recs.iter().map(|r| r.trajectory_cost)),
+        avg_joint_plan_cost: mean(recs.iter().map(|r| r.joint_plan_cost)),
         accumulated_trajectory_cost: recs.iter().map(|r| r.trajectory_cost * dt).sum::<f64>() / run.n_uavs as f64,
         avg_planar_trajectory_cost: mean(recs.iter().map(|r| r.planar_trajectory_cost)),
         avg_step_time_s: mean(times.iter().copied()),
@@ -212,9 +221,11 @@ impl Summary {
             i("n_uavs", self.n_uavs),
             i("seed", self.seed as usize),
             ("reached".into(), Cell::Bool(self.reached)),
+            ("outcome".into(), Cell::Str(self.outcome.as_str().into())),
             f("t_final_s", self.t_final_s),
             i("steps", self.steps),
             f("avg_trajectory_cost", self.avg_trajectory_cost),
+            f("avg_joint_plan_cost", self.avg_joint_plan_cost),
             f("accumulated_trajectory_cost", self.accumulated_trajectory_cost),
             f("avg_planar_trajectory_cost", self.avg_planar_trajectory_cost),
             f("avg_step_time_s", self.avg_step_time_s),
@@ -282,6 +293,7 @@ pub fn step_rows(run: &RunRecord) -> Vec<Row> {
                 ("status".into(), Cell::Str(r.status.as_str().into())),
                 f("objective", r.objective),
                 f("trajectory_cost", r.trajectory_cost),
+                f("joint_plan_cost", r.joint_plan_cost),
                 f("planar_trajectory_cost", r.planar_trajectory_cost),
                 f("j_tgt", r.parts.target),
                 f("j_form", r.parts.formation),

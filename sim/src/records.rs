@@ -40,6 +40,10 @@ pub struct StepRecord {
     pub trajectory_cost: f64,
     /// J_i(t) with the z components dropped (the paper's planar trajectory cost).
     pub planar_trajectory_cost: f64,
+    /// J_i(t) of the same plan against the committed joint plan: the neighbours' predictions
+    /// from the plans they made at this step instead of their broadcasts
+    /// (`runner::joint_plan_cost_parts`). Equals `trajectory_cost` for a single UAV.
+    pub joint_plan_cost: f64,
     /// The unweighted parts of J_i(t).
     pub parts: CostParts,
     /// Smallest horizontal distance to an obstacle's axis (∞ without obstacles).

@@ -106,6 +106,7 @@ pub fn run_with_plant(
         check_plans(&plans, n, hz.stages, label)?;
         observer.planned(step, planner)?;
         let mut inputs = Vec::with_capacity(n);
+        let predictions: Vec<&Trajectory> = plans.iter().map(|p| &p.prediction).collect();
         for (i, plan) in plans.iter().enumerate() {
             let finite = plan.input.iter().all(|x| x.is_finite());
             let input = if finite { clamp_box(&plan.input, &b.a_min, &b.a_max) } else { Vec3::zeros() };
@@ -113,6 +114,7 @@ pub fn run_with_plant(
             let (phi_c, theta_c) = reference_attitude(&input, veh.mass_kg, veh.yaw_rad, veh.gravity_m_s2);
             let parts = plan_cost_parts(&plan.prediction, i, scenario, &formation, &neighbours[i], false);
             let planar = plan_cost_parts(&plan.prediction, i, scenario, &formation, &neighbours[i], true);
+            let joint = joint_plan_cost_parts(&predictions, i, scenario, &formation, &neighbours[i]);
             let obstacle_distances: Vec<f64> = snaps.iter().map(|o| horizontal_distance(&truth[i].p, &o.center)).collect();
             let min_obstacle_distance = obstacle_distances.iter().copied().fold(f64::INFINITY, f64::min);
             let min_obstacle_clearance = obstacle_distances.iter().zip(&snaps).map(|(d, o)| d - o.radius).fold(f64::INFINITY, f64::min);
@@ -139,6 +141,7 @@ pub fn run_with_plant(
                 objective: plan.objective,
                 trajectory_cost: parts.weighted(&scenario.weights),
                 planar_trajectory_cost: planar.weighted(&scenario.weights),
+                joint_plan_cost: joint.weighted(&scenario.weights),
                 parts,
                 min_obstacle_distance,
                 min_obstacle_clearance,
@@ -186,6 +189,36 @@ pub fn plan_cost_parts(
     neighbours: &[NeighbourInfo],
     planar: bool,
 ) -> CostParts {
+    cost_parts_against(plan, i, scenario, formation, neighbours.iter().map(|nb| (nb.id, &nb.trajectory.p[..])), planar)
+}
+
+/// The unweighted parts of J_i(t) of UAV i's plan evaluated against the **committed joint
+/// plan**: the same neighbours as [`plan_cost_parts`] (those whose broadcasts UAV i received
+/// this step, every other UAV without a communication radius), but with the predictions those
+/// UAVs' plans made at this same step in place of their broadcasts. Summed over the UAVs of a
+/// centralized planner without a radius, it is the unpenalized part of the joint objective the
+/// planner minimized (`planners::cnmpc::evaluate`); for a single UAV it equals J_i(t).
+pub fn joint_plan_cost_parts(
+    predictions: &[&Trajectory],
+    i: usize,
+    scenario: &Scenario,
+    formation: &planners::scenario::FormationOffsets,
+    neighbours: &[NeighbourInfo],
+) -> CostParts {
+    let others = neighbours.iter().map(|nb| (nb.id, &predictions[nb.id].p[..]));
+    cost_parts_against(predictions[i], i, scenario, formation, others, false)
+}
+
+/// h·Σ_q L(τ_q) of UAV i's plan against `others` = (UAV index, its positions at the nodes);
+/// the formation pairs among them enter the formation term.
+fn cost_parts_against<'a>(
+    plan: &Trajectory,
+    i: usize,
+    scenario: &Scenario,
+    formation: &planners::scenario::FormationOffsets,
+    others: impl Iterator<Item = (usize, &'a [Vec3])>,
+    planar: bool,
+) -> CostParts {
     let u = &scenario.uavs[i];
     let flat = |v: &Vec3| if planar { Vec3::new(v.x, v.y, 0.0) } else { *v };
     let flatten = |t: &Trajectory| Trajectory {
@@ -195,10 +228,8 @@ pub fn plan_cost_parts(
         a: t.a.iter().map(flat).collect(),
     };
     let plan = flatten(plan);
-    let nb_traj: Vec<(Vec<Vec3>, Vec3)> = neighbours
-        .iter()
-        .filter_map(|nb| formation.get(i, nb.id).map(|t| (nb.trajectory.p.iter().map(flat).collect(), flat(&t))))
-        .collect();
+    let nb_traj: Vec<(Vec<Vec3>, Vec3)> =
+        others.filter_map(|(id, p)| formation.get(i, id).map(|t| (p.iter().map(flat).collect(), flat(&t)))).collect();
     let nb: Vec<(&[Vec3], Vec3)> = nb_traj.iter().map(|(p, t)| (&p[..], *t)).collect();
     horizon_parts(&plan, &flat(&u.target_position), &flat(&u.target_velocity), &nb)
 }
