@@ -194,6 +194,7 @@ pub fn execute(exp: &Experiment, opts: &ExecuteOptions) -> Result<Outcome> {
         date_utc: manifest::now_utc(),
         wall_time_s: started.elapsed().as_secs_f64(),
         parallel_runs: exp.parallel,
+        statistics: crate::stats::Settings::default(),
         runs: infos,
     };
     let scenarios: Vec<_> = selected.iter().map(|(_, r)| r.scenario.clone()).collect();

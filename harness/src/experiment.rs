@@ -78,10 +78,15 @@ impl Sweep {
     /// The summary column holding the swept value: the parameter's last path segment, or
     /// `scenario_file` when whole scenario files are swept (`scenario` holds their names).
     pub fn column(&self) -> &str {
-        if self.swaps_scenario() {
+        Self::column_of(&self.parameter)
+    }
+
+    /// [`Self::column`] of a `parameter` (as a manifest's `sweep_parameter` records it).
+    pub fn column_of(parameter: &str) -> &str {
+        if parameter == "scenario" {
             return "scenario_file";
         }
-        self.parameter.rsplit('.').next().unwrap_or(&self.parameter)
+        parameter.rsplit('.').next().unwrap_or(parameter)
     }
 
     /// Whether the sweep swaps the scenario file (`parameter = "scenario"`) rather than a

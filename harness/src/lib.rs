@@ -23,8 +23,9 @@ pub mod rss;
 pub mod scenario_gen;
 pub mod shard;
 pub mod staging;
+pub mod stats;
 pub mod stdout;
 pub mod tables;
 pub mod trajectory_export;
 
-pub use sim::{comm, metrics, plant, records, registry, runner};
+pub use sim::{comm, metrics, outcome, plant, records, registry, runner};

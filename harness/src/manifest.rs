@@ -51,6 +51,9 @@ pub struct Manifest {
     pub wall_time_s: f64,
     /// Whether runs shared the cores (affects timing columns).
     pub parallel_runs: bool,
+    /// Settings of outcomes.csv and paired.csv (intervals, bootstrap seed, Wilcoxon method,
+    /// the outcome's collision tolerance).
+    pub statistics: crate::stats::Settings,
     pub runs: Vec<RunInfo>,
 }
 

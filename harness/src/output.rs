@@ -57,6 +57,7 @@ pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<()> {
 pub const MARKDOWN_COLUMNS: &[&str] = &[
     "planner",
     "reached",
+    "outcome",
     "t_final_s",
     "avg_trajectory_cost",
     "accumulated_trajectory_cost",
@@ -73,8 +74,30 @@ pub const MARKDOWN_COLUMNS: &[&str] = &[
     "solver_failures",
 ];
 
-/// Writes summary.{csv,parquet,md} and steps.parquet into `dir` (a staging folder; the
-/// manifest is written by [`crate::staging::Staging::commit`], last).
+/// Writes outcomes.csv and paired.csv ([`crate::stats`]) for an experiment's summary rows.
+/// A table without rows (paired.csv of a one-planner experiment) is written as its header.
+pub fn write_stats_tables(dir: &Path, summary: &[Row], sweep_column: Option<&str>) -> Result<()> {
+    let settings = crate::stats::Settings::default();
+    let layout = crate::stats::groups::Layout::of(summary, sweep_column);
+    let (outcomes, paired) = crate::stats::tables(summary, sweep_column, &settings);
+    let header =
+        |tail: &[&str]| layout.group_columns.iter().map(String::as_str).chain(tail.iter().copied()).collect::<Vec<_>>().join(",") + "\n";
+    let outcome_header = std::iter::once("planner")
+        .chain(layout.group_columns.iter().map(String::as_str))
+        .chain(crate::stats::outcomes::COLUMNS)
+        .collect::<Vec<_>>()
+        .join(",")
+        + "\n";
+    for (name, rows, empty) in [("outcomes.csv", outcomes, outcome_header), ("paired.csv", paired, header(&crate::stats::paired::COLUMNS))]
+    {
+        let bytes = if rows.is_empty() { empty.into_bytes() } else { csv_bytes(&mut frame(&rows)?)? };
+        write_file(&dir.join(name), &bytes)?;
+    }
+    Ok(())
+}
+
+/// Writes summary.{csv,parquet,md}, steps.parquet, outcomes.csv and paired.csv into `dir` (a
+/// staging folder; the manifest is written by [`crate::staging::Staging::commit`], last).
 /// `scenarios[k]` is the scenario run `k` flew (sweeps may change it).
 pub fn write_results(dir: &Path, title: &str, description: &str, scenarios: &[Scenario], runs: &[RunRecord]) -> Result<Vec<Summary>> {
     let summaries: Vec<Summary> = runs.iter().zip(scenarios).map(|(r, s)| summarize(r, s)).collect();
@@ -85,6 +108,8 @@ pub fn write_results(dir: &Path, title: &str, description: &str, scenarios: &[Sc
     write_file(&dir.join("summary.csv"), &csv_bytes(&mut summary)?)?;
     write_file(&dir.join("summary.parquet"), &parquet_bytes(&mut summary)?)?;
     write_file(&dir.join("steps.parquet"), &parquet_bytes(&mut steps_df)?)?;
+    let sweep_column = runs.first().and_then(|r| r.sweep.as_ref()).map(|(c, _)| c.as_str());
+    write_stats_tables(dir, &rows, sweep_column)?;
     let mut md_columns: Vec<&str> = MARKDOWN_COLUMNS.to_vec();
     if let Some((col, _)) = runs.first().and_then(|r| r.sweep.as_ref()) {
         md_columns.insert(1, col.as_str());

@@ -180,6 +180,9 @@ pub fn merge(dirs: &[PathBuf], out: &Path) -> Result<usize> {
     write_file(&dir.join("summary.csv"), &csv_bytes(&mut summary)?)?;
     write_file(&dir.join("summary.parquet"), &parquet_bytes(&mut summary)?)?;
     write_file(&dir.join("steps.parquet"), &parquet_bytes(&mut steps)?)?;
+    // The same outcome and paired tables as an unsharded run, from the merged rows.
+    let sweep = manifests[0]["sweep_parameter"].as_str().map(crate::experiment::Sweep::column_of);
+    crate::output::write_stats_tables(dir, &rows_of(&summary), sweep)?;
     let md = format!(
         "# {name}\n\nMerged from {} shard folders (see manifest.json).\n\n{}",
         dirs.len(),

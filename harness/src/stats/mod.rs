@@ -1,0 +1,59 @@
+//! Statistics over an experiment's runs, so that a verdict rests on more than one flight:
+//! outcome rates with Wilson intervals ([`outcomes`], `outcomes.csv`) and paired comparisons
+//! of every two planners on the same instances ([`paired`], `paired.csv`: median paired ratio
+//! with a seeded bootstrap interval, share of wins, Wilcoxon signed-rank p-value).
+//!
+//! One concept per file: [`wilson`], [`bootstrap`], [`wilcoxon`] are the methods (checked
+//! against statsmodels/SciPy reference values in their tests), [`groups`] says which
+//! summary columns group and pair the runs. The tables are computed from summary rows, so
+//! `run` and `merge` produce the same files. The settings below are recorded in
+//! manifest.json (`statistics`).
+
+pub mod bootstrap;
+pub mod groups;
+pub mod outcomes;
+pub mod paired;
+pub mod wilcoxon;
+pub mod wilson;
+
+use crate::tables::Row;
+use serde::Serialize;
+
+/// The settings every interval and test uses; written to manifest.json.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Settings {
+    /// Two-sided confidence of the Wilson and bootstrap intervals.
+    pub confidence: f64,
+    /// Bootstrap resamples per interval: 10 000 puts the Monte Carlo error of a 2.5 %
+    /// quantile well below the interval's own width for the sample sizes here.
+    pub bootstrap_resamples: usize,
+    /// ChaCha8 seed of every bootstrap interval (each row starts from it, so a row does not
+    /// depend on which other rows the table holds).
+    pub bootstrap_seed: u64,
+    pub bootstrap_method: &'static str,
+    pub wilcoxon: &'static str,
+    /// `sim::outcome::OBSTACLE_CLEARANCE_TOLERANCE_M`.
+    pub obstacle_clearance_tolerance_m: f64,
+    pub outcome_precedence: &'static str,
+}
+
+impl Default for Settings {
+    fn default() -> Self {
+        Self {
+            confidence: 0.95,
+            bootstrap_resamples: 10_000,
+            bootstrap_seed: 0x5EED_0010,
+            bootstrap_method: "percentile, median of the paired ratios a/b",
+            wilcoxon: "two-sided on a - b, zeros dropped, as scipy.stats.wilcoxon(a, b) with method=\"auto\": exact if n <= 50 without ties or zeros, sign-flip enumeration if n <= 13 with them, else normal approximation with tie correction and no continuity correction",
+            obstacle_clearance_tolerance_m: sim::outcome::OBSTACLE_CLEARANCE_TOLERANCE_M,
+            outcome_precedence: "collision > solver_failure > timeout > success",
+        }
+    }
+}
+
+/// The tidy tables of one experiment's summary rows: (`outcomes.csv` rows, `paired.csv`
+/// rows). `sweep_column` names the swept parameter's column, if any.
+pub fn tables(summary: &[Row], sweep_column: Option<&str>, settings: &Settings) -> (Vec<Row>, Vec<Row>) {
+    let layout = groups::Layout::of(summary, sweep_column);
+    (outcomes::outcome_rows(summary, &layout, settings.confidence), paired::paired_rows(summary, &layout, paired::HEADLINE, settings))
+}
