@@ -12,7 +12,32 @@ pub struct Verdict {
     /// Markdown tables comparing our numbers with the paper's.
     pub comparison: String,
     /// One sentence per claim, ending in the measured numbers.
-    pub claims: Vec<String>,
+    pub claims: Vec<Claim>,
+}
+
+/// One sentence of a verdict and, for a checkable claim, whether it holds. The flag is what a
+/// scenario-family verdict counts: the same claim evaluated on every instance of the family
+/// ("holds on k of n layouts", [`super::family`]).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Claim {
+    pub text: String,
+    pub holds: Option<bool>,
+}
+
+impl std::fmt::Display for Claim {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(&self.text)
+    }
+}
+
+/// A checkable claim: `text` gets "yes" or "no" for `cond`.
+pub fn holds(cond: bool, text: impl FnOnce(&str) -> String) -> Claim {
+    Claim { text: text(yes(cond)), holds: Some(cond) }
+}
+
+/// A sentence that reports numbers without a verdict.
+pub fn note(text: String) -> Claim {
+    Claim { text, holds: None }
 }
 
 /// The verdict for experiment `name`; `others` gives access to other experiments' summaries.
@@ -65,23 +90,23 @@ fn paper_3uav(t: &SummaryTable) -> Verdict {
         paper: "Figs. 3–7: the swarm avoids all obstacles, keeps ξ_pr, reaches the targets in formation; min obstacle 0.5, min inter-UAV 0.51, RMS formation error 0.2292, control effort 1.27, average trajectory cost 1.5411.".into(),
         comparison,
         claims: vec![
-            format!("All UAVs reach their targets: {} (t = {} s).", yes(all_reached(t)), fmt_num(g("t_final_s"))),
-            format!(
+            holds(all_reached(t), |y| format!("All UAVs reach their targets: {} (t = {} s).", y, fmt_num(g("t_final_s")))),
+            holds(g("min_inter_uav_distance") >= 0.35, |y| format!(
                 "Inter-UAV separation ≥ ξ_pr = 0.35 throughout: {} (min {}).",
-                yes(g("min_inter_uav_distance") >= 0.35),
+                y,
                 fmt_num(g("min_inter_uav_distance"))
-            ),
-            format!(
+            )),
+            holds(g("min_obstacle_distance") >= 0.5, |y| format!(
                 "Obstacle safety radius 0.5 kept: {} (min {}; the soft penalty lets UAVs graze it, ERRATA expects 0.47–0.49).",
-                yes(g("min_obstacle_distance") >= 0.5),
+                y,
                 fmt_num(g("min_obstacle_distance"))
-            ),
-            format!(
+            )),
+            holds((g("avg_trajectory_cost") / 1.5411 - 1.0).abs() <= 0.1, |y| format!(
                 "Average trajectory cost within 10 % of the paper's 1.5411: {} ({}, {:+.1} %).",
-                yes((g("avg_trajectory_cost") / 1.5411 - 1.0).abs() <= 0.1),
+                y,
                 fmt_num(g("avg_trajectory_cost")),
                 100.0 * (g("avg_trajectory_cost") / 1.5411 - 1.0)
-            ),
+            )),
         ],
     }
 }
@@ -102,14 +127,14 @@ fn sweep_m(t: &SummaryTable) -> Verdict {
         paper: "Fig. 8: increasing M reduces the average trajectory cost, with the improvement saturating; the average computation time increases with M.".into(),
         comparison: String::new(),
         claims: vec![
-            format!("Average computation time increases with M: {} (M = {} → {} s).", yes(non_decreasing(&time, 0.05)), list(&m), list(&time)),
-            format!("Accumulated trajectory cost Σ_k J·Δ falls with M: {} ({}).", yes(non_increasing(&acc, 0.01)), list(&acc)),
-            format!("… and saturates after M ≈ 4: {}.", yes(saturates)),
-            format!(
+            holds(non_decreasing(&time, 0.05), |y| format!("Average computation time increases with M: {} (M = {} → {} s).", y, list(&m), list(&time))),
+            holds(non_increasing(&acc, 0.01), |y| format!("Accumulated trajectory cost Σ_k J·Δ falls with M: {} ({}).", y, list(&acc))),
+            holds(saturates, |y| format!("… and saturates after M ≈ 4: {}.", y)),
+            holds(non_increasing(&avg, 0.01), |y| format!(
                 "Mean per-step trajectory cost falls with M: {} ({}) — as the ERRATA predict, finer M flies faster, so fewer cheap steps near the targets are averaged.",
-                yes(non_increasing(&avg, 0.01)),
+                y,
                 list(&avg)
-            ),
+            )),
         ],
     }
 }
@@ -123,8 +148,8 @@ fn sweep_beta2(t: &SummaryTable) -> Verdict {
             .into(),
         comparison: String::new(),
         claims: vec![
-            format!("J_form falls monotonically with β2: {} (β2 = {} → {}).", yes(non_increasing(&jf, 0.0)), list(&b), list(&jf)),
-            format!("J_tgt rises with β2: {} ({}).", yes(non_decreasing(&jt, 0.0)), list(&jt)),
+            holds(non_increasing(&jf, 0.0), |y| format!("J_form falls monotonically with β2: {} (β2 = {} → {}).", y, list(&b), list(&jf))),
+            holds(non_decreasing(&jt, 0.0), |y| format!("J_tgt rises with β2: {} ({}).", y, list(&jt))),
         ],
     }
 }
@@ -144,14 +169,14 @@ fn disturbance(t: &SummaryTable) -> Verdict {
         paper: "Fig. 10: under sinusoidal (amplitude 1e-2) and Gaussian (variance 1e-6, ±3e-5) disturbances the trajectory costs still decrease and the formation errors converge close to zero.".into(),
         comparison: String::new(),
         claims: vec![
-            format!("Every disturbed run reaches the targets: {}.", yes(all_reached(t))),
-            format!(
+            holds(all_reached(t), |y| format!("Every disturbed run reaches the targets: {}.", y)),
+            holds(worst <= 0.05, |y| format!(
                 "Average trajectory cost within 5 % of the undisturbed run: {} (largest change {:.2} %; {}).",
-                yes(worst <= 0.05),
+                y,
                 100.0 * worst,
                 runs.iter().map(|(k, v)| format!("{k} {}", fmt_num(*v))).collect::<Vec<_>>().join(", ")
-            ),
-            format!("RMS formation errors: {}.", list(&rms)),
+            )),
+            note(format!("RMS formation errors: {}.", list(&rms))),
         ],
     }
 }
@@ -162,13 +187,13 @@ fn moving_obstacle(t: &SummaryTable) -> Verdict {
         paper: "Fig. 11: with a 0.15 m obstacle moving back and forth along x at 0.5 m/s, the swarm still avoids every obstacle and reaches the targets.".into(),
         comparison: String::new(),
         claims: vec![
-            format!("All UAVs reach their targets: {}.", yes(all_reached(t))),
-            format!(
+            holds(all_reached(t), |y| format!("All UAVs reach their targets: {}.", y)),
+            holds(c >= -0.03, |y| format!(
                 "Every obstacle's safety radius kept, the moving one included (min distance − radius ≥ −0.03): {} (min clearance {} m).",
-                yes(c >= -0.03),
+                y,
                 fmt_num(c)
-            ),
-            format!("Inter-UAV separation ≥ ξ_pr: {} (min {}).", yes(first(t, "min_inter_uav_distance") >= 0.35), fmt_num(first(t, "min_inter_uav_distance"))),
+            )),
+            holds(first(t, "min_inter_uav_distance") >= 0.35, |y| format!("Inter-UAV separation ≥ ξ_pr: {} (min {}).", y, fmt_num(first(t, "min_inter_uav_distance")))),
         ],
     }
 }
@@ -183,9 +208,9 @@ fn comm_delay(t: &SummaryTable) -> Verdict {
         paper: "Figs. 13–14: with delays the UAVs still keep the constraints and reach the targets; the manoeuvre takes longer (10 ms delay) and the average trajectory cost grows with d_c.".into(),
         comparison: String::new(),
         claims: vec![
-            format!("All delayed runs reach the targets within ξ_pr: {}.", yes(all_reached(t) && t.f64s("min_inter_uav_distance").iter().all(|x| *x >= 0.35))),
-            format!("The 10 ms run takes longer than the delay-free one: {} ({} s vs {} s).", yes(longer), i10.map(|i| fmt_num(tf[i])).unwrap_or_default(), fmt_num(tf[0])),
-            format!("Average trajectory cost grows with d_c: {} (d_c = {} s → {}).", yes(non_decreasing(&c, 0.0)), list(&d), list(&c)),
+            holds(all_reached(t) && t.f64s("min_inter_uav_distance").iter().all(|x| *x >= 0.35), |y| format!("All delayed runs reach the targets within ξ_pr: {}.", y)),
+            holds(longer, |y| format!("The 10 ms run takes longer than the delay-free one: {} ({} s vs {} s).", y, i10.map(|i| fmt_num(tf[i])).unwrap_or_default(), fmt_num(tf[0]))),
+            holds(non_decreasing(&c, 0.0), |y| format!("Average trajectory cost grows with d_c: {} (d_c = {} s → {}).", y, list(&d), list(&c))),
         ],
     }
 }
@@ -200,12 +225,12 @@ fn five_uav_line(t: &SummaryTable, three: Option<&SummaryTable>) -> Verdict {
             ("per-UAV step time, 3 UAVs (s)", fmt_num(three_t), "0.0441".into()),
         ]),
         claims: vec![
-            format!("All five UAVs reach the line formation: {} (t = {} s, min separation {}).", yes(all_reached(t)), fmt_num(first(t, "t_final_s")), fmt_num(first(t, "min_inter_uav_distance"))),
-            format!(
+            holds(all_reached(t), |y| format!("All five UAVs reach the line formation: {} (t = {} s, min separation {}).", y, fmt_num(first(t, "t_final_s")), fmt_num(first(t, "min_inter_uav_distance")))),
+            holds(five / three_t <= 2.0, |y| format!(
                 "Per-UAV step time for five UAVs within 2× of three UAVs: {} (ratio {:.2}; the paper's is 0.87).",
-                yes(five / three_t <= 2.0),
+                y,
                 five / three_t
-            ),
+            )),
         ],
     }
 }
@@ -217,12 +242,12 @@ fn packet_loss(t: &SummaryTable) -> Verdict {
         paper: "Beyond the paper (its stated future work): broadcasts lost with probability p.".into(),
         comparison: String::new(),
         claims: vec![
-            format!("Every run (all seeds) reaches the targets: {}.", yes(all_reached(t))),
-            format!(
+            holds(all_reached(t), |y| format!("Every run (all seeds) reaches the targets: {}.", y)),
+            note(format!(
                 "Min inter-UAV distance over all runs: {}.",
                 fmt_num(t.f64s("min_inter_uav_distance").into_iter().fold(f64::INFINITY, f64::min))
-            ),
-            format!("Average trajectory cost per run (p = {}): {}.", list(&p), list(&c)),
+            )),
+            note(format!("Average trajectory cost per run (p = {}): {}.", list(&p), list(&c))),
         ],
     }
 }
@@ -259,15 +284,15 @@ fn table2(t: &SummaryTable) -> Verdict {
         paper: "Table 2: DNMPC 1.5411 / 0.0441 s, CNMPC 1.4926 / 0.3761 s, NMPC [22] 1.2198 / 0.4470 s (average trajectory cost / average computation time).".into(),
         comparison: s,
         claims: vec![
-            format!("CNMPC cost ≤ DNMPC cost: {} ({} vs {}).", yes(cn_cost <= dn_cost), fmt_num(cn_cost), fmt_num(dn_cost)),
-            format!("DNMPC (native) at least 5× faster per step than CNMPC: {} ({:.1}×).", yes(speedup("cnmpc") >= 5.0), speedup("cnmpc")),
-            format!("DNMPC (native) at least 5× faster per step than luis_nlp: {} ({:.1}×).", yes(speedup("luis_nlp") >= 5.0), speedup("luis_nlp")),
-            format!(
+            holds(cn_cost <= dn_cost, |y| format!("CNMPC cost ≤ DNMPC cost: {} ({} vs {}).", y, fmt_num(cn_cost), fmt_num(dn_cost))),
+            holds(speedup("cnmpc") >= 5.0, |y| format!("DNMPC (native) at least 5× faster per step than CNMPC: {} ({:.1}×).", y, speedup("cnmpc"))),
+            holds(speedup("luis_nlp") >= 5.0, |y| format!("DNMPC (native) at least 5× faster per step than luis_nlp: {} ({:.1}×).", y, speedup("luis_nlp"))),
+            holds(t.value("luis_nlp", "avg_trajectory_cost").unwrap_or(f64::NAN) <= cn_cost.min(dn_cost), |y| format!(
                 "luis_nlp has the lowest cost of the three NMPC methods (paper: 1.2198): {} ({}).",
-                yes(t.value("luis_nlp", "avg_trajectory_cost").unwrap_or(f64::NAN) <= cn_cost.min(dn_cost)),
+                y,
                 fmt_num(t.value("luis_nlp", "avg_trajectory_cost").unwrap_or(f64::NAN))
-            ),
-            format!("Every planner reaches the targets: {}.", yes(all_reached(t))),
+            )),
+            holds(all_reached(t), |y| format!("Every planner reaches the targets: {}.", y)),
         ],
     }
 }
@@ -285,22 +310,22 @@ fn hybrid_astar(t: &SummaryTable) -> Verdict {
         paper: "Fig. 12: in the horizontal plane Hybrid A* is faster per step (0.02077 s vs 0.04556 s) but DNMPC's trajectory is cheaper (planar cost 1.5385 vs 2.7984); both are collision-free.".into(),
         comparison,
         claims: vec![
-            format!(
+            holds(g("hybrid_astar", "avg_step_time_s") < g("dnmpc", "avg_step_time_s"), |y| format!(
                 "Hybrid A* faster per step than DNMPC: {} ({} s vs {} s).",
-                yes(g("hybrid_astar", "avg_step_time_s") < g("dnmpc", "avg_step_time_s")),
+                y,
                 fmt_num(g("hybrid_astar", "avg_step_time_s")),
                 fmt_num(g("dnmpc", "avg_step_time_s"))
-            ),
-            format!(
+            )),
+            holds(g("dnmpc", "avg_planar_trajectory_cost") < g("hybrid_astar", "avg_planar_trajectory_cost"), |y| format!(
                 "DNMPC's planar trajectory cost lower: {} ({} vs {}).",
-                yes(g("dnmpc", "avg_planar_trajectory_cost") < g("hybrid_astar", "avg_planar_trajectory_cost")),
+                y,
                 fmt_num(g("dnmpc", "avg_planar_trajectory_cost")),
                 fmt_num(g("hybrid_astar", "avg_planar_trajectory_cost"))
-            ),
-            format!(
+            )),
+            holds(["dnmpc", "hybrid_astar"].iter().all(|l| g(l, "min_obstacle_distance") >= 0.47 && g(l, "min_inter_uav_distance") >= 0.35), |y| format!(
                 "Both collision-free (obstacle radius 0.5 − 0.03, ξ_pr): {}.",
-                yes(["dnmpc", "hybrid_astar"].iter().all(|l| g(l, "min_obstacle_distance") >= 0.47 && g(l, "min_inter_uav_distance") >= 0.35))
-            ),
+                y
+            )),
         ],
     }
 }
@@ -318,23 +343,23 @@ fn scaling(t: &SummaryTable) -> Verdict {
         paper: "Beyond the paper, which argues that DNMPC's per-UAV cost does not grow with the swarm (0.0385 s for five UAVs vs 0.0441 s for three). Targets on this 2-core machine: whole-swarm step ≤ 20 ms for 100 UAVs and ≤ 200 ms for 1000, per-UAV time flat within 2× from 3 to 1000.".into(),
         comparison: String::new(),
         claims: vec![
-            format!("Whole-swarm step ≤ 20 ms for 100 UAVs: {} (mean {} s).", yes(s100 <= 0.020), fmt_num(s100)),
-            format!("Whole-swarm step ≤ 200 ms for 1000 UAVs: {} (mean {} s).", yes(s1000 <= 0.200), fmt_num(s1000)),
-            format!(
+            holds(s100 <= 0.020, |y| format!("Whole-swarm step ≤ 20 ms for 100 UAVs: {} (mean {} s).", y, fmt_num(s100))),
+            holds(s1000 <= 0.200, |y| format!("Whole-swarm step ≤ 200 ms for 1000 UAVs: {} (mean {} s).", y, fmt_num(s1000))),
+            note(format!(
                 "Per-UAV solve time flat within 2× from n = 3 to 1000: mean {} (max/min {:.2}), median {} (max/min {:.2}).",
                 yes(spread("avg_step_time_s") <= 2.0),
                 spread("avg_step_time_s"),
                 yes(spread("median_step_time_s") <= 2.0),
                 spread("median_step_time_s")
-            ),
-            format!(
+            )),
+            holds(t.f64s("min_inter_uav_distance").iter().all(|d| *d >= 0.35), |y| format!(
                 "Separation kept in every run: {} (min {}); runs reaching their goals within the time cap: {} of {}.",
-                yes(t.f64s("min_inter_uav_distance").iter().all(|d| *d >= 0.35)),
+                y,
                 fmt_num(t.f64s("min_inter_uav_distance").into_iter().fold(f64::INFINITY, f64::min)),
                 t.strs("reached").iter().filter(|r| *r == "true").count(),
                 t.height()
-            ),
-            format!("Peak RSS (process high-water mark, MiB) per n = {}: {}.", list(&n), list(&t.f64s("peak_rss_mib"))),
+            )),
+            note(format!("Peak RSS (process high-water mark, MiB) per n = {}: {}.", list(&n), list(&t.f64s("peak_rss_mib")))),
         ],
     }
 }
@@ -360,25 +385,25 @@ fn external_apf(t: &SummaryTable) -> Verdict {
         paper: "(beyond the paper) Planners in other languages through the external-planner protocol (README, \"Adding a planner in Python\").".into(),
         comparison: String::new(),
         claims: vec![
-            format!(
+            holds(diff <= 1e-9, |y| format!(
                 "The Python APF (apf_py) flies the Rust apf flight: {} (largest difference over {} summary columns {:e}).",
-                yes(diff <= 1e-9),
+                y,
                 SAME.len(),
                 diff
-            ),
-            format!(
+            )),
+            holds(all_reached(t) && failures == 0, |y| format!(
                 "Every run reached its targets without failure: {} ({} failed).",
-                yes(all_reached(t) && failures == 0),
+                y,
                 failures
-            ),
-            format!(
+            )),
+            note(format!(
                 "Round trip per step (median): apf_py {:.0} µs with {:.0} µs of its own time per UAV, template_py {:.0} µs with {:.1} µs; Rust apf {:.1} µs per UAV.",
                 us("apf_py", "median_step_time_s"),
                 us("apf_py", "median_solver_time_s"),
                 us("template_py", "median_step_time_s"),
                 us("template_py", "median_solver_time_s"),
                 us("apf", "median_step_time_s")
-            ),
+            )),
         ],
     }
 }

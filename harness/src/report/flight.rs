@@ -1,8 +1,8 @@
 //! REPORT rows of the flight experiment in simulation (Table 3, Fig. 18: `flight_sim`) and of
 //! the model-mismatch study (`model_mismatch`). Every number is read from the results.
 
-use super::claims::Verdict;
-use super::data::{yes, SummaryTable};
+use super::claims::{holds, note, Verdict};
+use super::data::SummaryTable;
 use crate::error::{Error, Result};
 use crate::metrics::mean;
 use crate::tables::fmt_num;
@@ -88,26 +88,26 @@ fn flight_sim(t: &SummaryTable, dir: &Path) -> Verdict {
             .into(),
         comparison: table,
         claims: vec![
-            format!(
+            holds(ipopt_max < 40.0, |y| format!(
                 "Every UAV's largest single-step time with Ipopt is below 40 ms (Δ): {} (max {ipopt_max:.1} ms).",
-                yes(ipopt_max < 40.0)
-            ),
-            format!(
+                y
+            )),
+            holds((7.1..=28.4).contains(&ipopt_mean), |y| format!(
                 "Mean per-UAV time with Ipopt within 2× of the paper's ≈ 14.2 ms: {} ({ipopt_mean:.1} ms).",
-                yes((7.1..=28.4).contains(&ipopt_mean))
-            ),
-            format!("The native solver's largest single-step time: {native_max:.2} ms."),
-            format!("Every flight on the quadrotor plant reaches all targets: {}.", yes(reached.iter().all(|r| r == "true"))),
-            format!(
+                y
+            )),
+            note(format!("The native solver's largest single-step time: {native_max:.2} ms.")),
+            holds(reached.iter().all(|r| r == "true"), |y| format!("Every flight on the quadrotor plant reaches all targets: {}.", y)),
+            holds(sep.iter().all(|d| *d >= 0.2), |y| format!(
                 "Inter-UAV distance stays above 0.2 on every flight: {} (min {}).",
-                yes(sep.iter().all(|d| *d >= 0.2)),
+                y,
                 fmt_num(sep.iter().copied().fold(f64::INFINITY, f64::min))
-            ),
-            format!(
+            )),
+            holds(obs.iter().all(|d| *d >= 0.38), |y| format!(
                 "Obstacle distance stays within 5 % of the 0.4 radius (a soft penalty grazes it, as in simulation): {} (min {}).",
-                yes(obs.iter().all(|d| *d >= 0.38)),
+                y,
                 fmt_num(obs.iter().copied().fold(f64::INFINITY, f64::min))
-            ),
+            )),
         ],
     }
 }
@@ -156,7 +156,7 @@ fn model_mismatch(t: &SummaryTable) -> Verdict {
     let mut claims = Vec::new();
     for p in labels {
         let (Some(d), Some(q)) = (row(p, "double_integrator"), row(p, "quadrotor")) else { continue };
-        claims.push(format!(
+        claims.push(note(format!(
             "{p}: reaches the targets on the double integrator / quadrotor: {} / {}; tracking error {:.2} mm mean, {:.2} mm max on the quadrotor \
              (double integrator {:.1e}); min inter-UAV {} → {}, min obstacle {} → {}, t_final {} → {} s, control effort {} → {} ({:+.1} %).",
             reached[d],
@@ -173,7 +173,7 @@ fn model_mismatch(t: &SummaryTable) -> Verdict {
             fmt_num(eff[d]),
             fmt_num(eff[q]),
             100.0 * (eff[q] / eff[d] - 1.0)
-        ));
+        )));
     }
     Verdict {
         paper: "(beyond the paper: its planners are judged on the double integrator in simulation, and only DNMPC was flown.)".into(),

@@ -138,7 +138,7 @@ pub fn write_report(experiments_dir: &Path, results_dir: &Path) -> Result<String
             out += &format!("- {c}\n");
         }
         out += "\n";
-        summary_lines.push(format!("- **{}**: {}", e.name, v.claims.first().cloned().unwrap_or_default()));
+        summary_lines.push(format!("- **{}**: {}", e.name, v.claims.first().map(|c| c.text.clone()).unwrap_or_default()));
     }
     write_atomic(&results_dir.join("REPORT.md"), out.as_bytes())?;
     Ok(out)
