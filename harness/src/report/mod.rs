@@ -5,6 +5,7 @@
 
 pub mod claims;
 pub mod data;
+pub mod family;
 pub mod flight;
 
 use crate::error::{Error, Result};
@@ -100,7 +101,10 @@ pub fn write_report(experiments_dir: &Path, results_dir: &Path) -> Result<String
                 continue;
             }
         };
-        let v = flight::verdict(&e.name, &t, &dir).unwrap_or_else(|| claims::verdict(&e.name, &t, &read));
+        let sweep_column = e.sweep.as_ref().map(|s| s.column().to_string());
+        let v = family::verdict(&e.name, &t, &dir, sweep_column.as_deref())
+            .or_else(|| flight::verdict(&e.name, &t, &dir))
+            .unwrap_or_else(|| claims::verdict(&e.name, &t, &read));
         out += &format!("## {}\n\n{}\n\n**Paper.** {}\n\n", e.name, e.description, v.paper);
         let mut figures: Vec<String> = std::fs::read_dir(&dir)
             .map(|rd| {

@@ -1,0 +1,323 @@
+//! The verdict of an experiment flown over a scenario family: every claim of the matching
+//! single-flight verdict evaluated on each instance ("holds on k of n instances"), the sweep's
+//! headline ratios and the paired comparisons with their intervals, the outcome rates with
+//! Wilson intervals, and Table 2's columns as medians with bootstrap intervals.
+//!
+//! It reads only the results folder: `summary.csv` (one row per run, with `family` and
+//! `instance`), `outcomes.csv` and `paired.csv` (written beside it by the run, see
+//! [`crate::stats`]), so the report says what the tables hold.
+
+use super::claims::{self, note, Claim, Verdict};
+use super::data::SummaryTable;
+use crate::stats::bootstrap::median_interval;
+use crate::stats::Settings;
+use crate::tables::fmt_num;
+use polars::prelude::*;
+use std::path::Path;
+
+/// The single-flight verdicts whose claims a family experiment re-evaluates per instance, and
+/// the summary columns whose ratio between the sweep's last and first value it reports.
+const BASES: &[(&str, &[&str], &[&str])] = &[
+    ("family_paper_layouts", &["paper_3uav", "table2"], &[]),
+    ("family_table2_ipopt", &["table2"], &[]),
+    ("family_sweep_m", &["sweep_m"], &["accumulated_trajectory_cost", "avg_step_time_s"]),
+    ("family_sweep_beta2", &["sweep_beta2"], &["j_form", "j_tgt"]),
+    ("family_comm_delay", &["comm_delay"], &["avg_trajectory_cost", "t_final_s"]),
+];
+
+/// The metrics of the Table-2 style distribution table: (column, heading).
+const TABLE: &[(&str, &str)] = &[
+    ("avg_trajectory_cost", "avg trajectory cost (broadcasts)"),
+    ("avg_joint_plan_cost", "avg trajectory cost (joint plan)"),
+    ("min_inter_uav_distance", "min inter-UAV (m)"),
+    ("min_obstacle_distance", "min obstacle axis (m)"),
+    ("t_final_s", "t_final (s)"),
+    ("median_step_time_s", "median step time per UAV (s)"),
+];
+
+/// The family verdict of experiment `name`, if its summary holds a family.
+pub fn verdict(name: &str, t: &SummaryTable, dir: &Path, sweep_column: Option<&str>) -> Option<Verdict> {
+    let family = t.strs("family").into_iter().find(|f| !f.is_empty())?;
+    let settings = Settings::default();
+    let by_instance = instances(t, sweep_column);
+    let n = by_instance.len();
+    let (bases, ratios) = BASES.iter().find(|b| b.0 == name).map(|b| (b.1, b.2)).unwrap_or((&[], &[]));
+    let mut out = Verdict {
+        paper: format!(
+            "{} instances of the `{family}` family. Each claim of the single flight{} is evaluated on every instance; rates carry Wilson {}% intervals, medians and paired ratios seeded percentile-bootstrap {}% intervals ({} resamples), paired tests are Wilcoxon signed-rank.",
+            n,
+            if bases.is_empty() { String::new() } else { format!(" ({})", bases.join(", ")) },
+            pct(settings.confidence),
+            pct(settings.confidence),
+            settings.bootstrap_resamples
+        ),
+        comparison: String::new(),
+        claims: Vec::new(),
+    };
+    out.comparison += &outcome_table(&dir.join("outcomes.csv"));
+    out.comparison += &distribution_table(t, &settings);
+    for base in bases {
+        let per: Vec<Vec<Claim>> = by_instance.iter().map(|sub| claims::verdict(base, sub, &|_| None).claims).collect();
+        out.claims.extend(count_claims(base, &per));
+    }
+    if let Some(col) = sweep_column {
+        for c in ratios {
+            out.claims.push(sweep_ratio(&by_instance, col, c, &settings));
+        }
+    }
+    let paired = paired_rows(&dir.join("paired.csv"));
+    out.comparison += &paired_table(&paired);
+    out.claims.extend(cnmpc_claims(&paired));
+    Some(out)
+}
+
+fn pct(c: f64) -> String {
+    fmt_num((100.0 * c).round())
+}
+
+/// The summary split into one table per instance, rows in sweep order (stable, so planners
+/// keep their experiment order within a sweep value).
+fn instances(t: &SummaryTable, sweep_column: Option<&str>) -> Vec<SummaryTable> {
+    let inst = t.strs("instance");
+    let x = sweep_column.map(|c| t.f64s(c)).unwrap_or_else(|| vec![0.0; t.height()]);
+    let mut keys: Vec<String> = inst.clone();
+    keys.sort_by_key(|k| k.parse::<i64>().unwrap_or(i64::MAX));
+    keys.dedup();
+    keys.iter()
+        .filter_map(|k| {
+            let mut idx: Vec<u32> = (0..t.height()).filter(|&r| &inst[r] == k).map(|r| r as u32).collect();
+            idx.sort_by(|a, b| x[*a as usize].total_cmp(&x[*b as usize]));
+            let df = t.df.take(&IdxCa::from_vec("idx".into(), idx)).ok()?;
+            Some(SummaryTable { df })
+        })
+        .collect()
+}
+
+/// The statement of a claim: its text up to the verdict word.
+fn statement(text: &str) -> &str {
+    [": yes", ": no"].iter().filter_map(|w| text.find(w)).min().map_or(text, |k| &text[..k])
+}
+
+/// "holds on k of n instances" for every checkable claim of `base`.
+fn count_claims(base: &str, per: &[Vec<Claim>]) -> Vec<Claim> {
+    let len = per.iter().map(Vec::len).max().unwrap_or(0);
+    (0..len)
+        .filter_map(|j| {
+            let flags: Vec<bool> = per.iter().filter_map(|c| c.get(j).and_then(|c| c.holds)).collect();
+            let text = per.iter().find_map(|c| c.get(j))?.text.clone();
+            (!flags.is_empty()).then(|| {
+                let k = flags.iter().filter(|f| **f).count();
+                let not = per.len() - flags.len();
+                note(format!(
+                    "[{base}] {}: holds on {k} of {} instances{}.",
+                    statement(&text),
+                    flags.len(),
+                    if not > 0 { format!(" ({not} could not be evaluated)") } else { String::new() }
+                ))
+            })
+        })
+        .collect()
+}
+
+/// Median over instances of `column` at the sweep's last value divided by its first, per
+/// planner, with its bootstrap interval.
+fn sweep_ratio(by_instance: &[SummaryTable], sweep: &str, column: &str, s: &Settings) -> Claim {
+    let mut per_planner: Vec<(String, Vec<f64>)> = Vec::new();
+    for sub in by_instance {
+        let (p, x, v) = (sub.strs("planner"), sub.f64s(sweep), sub.f64s(column));
+        let mut labels = p.clone();
+        labels.dedup();
+        for l in labels {
+            let rows: Vec<usize> = (0..sub.height()).filter(|&r| p[r] == l && x[r].is_finite()).collect();
+            let (Some(&a), Some(&b)) = (rows.first(), rows.last()) else { continue };
+            let r = v[b] / v[a];
+            if r.is_finite() {
+                match per_planner.iter_mut().find(|e| e.0 == l) {
+                    Some(e) => e.1.push(r),
+                    None => per_planner.push((l, vec![r])),
+                }
+            }
+        }
+    }
+    let parts: Vec<String> = per_planner
+        .iter()
+        .map(|(l, r)| {
+            let (m, lo, hi) = median_interval(r, s.bootstrap_resamples, s.confidence, s.bootstrap_seed);
+            format!("{l} {} [{}, {}] over {} instances", fmt_num(m), fmt_num(lo), fmt_num(hi), r.len())
+        })
+        .collect();
+    note(format!("{column} at the last {sweep} value ÷ at the first, median per instance: {}.", parts.join("; ")))
+}
+
+/// Reads a CSV written beside the summary (missing file: no rows).
+fn read(path: &Path) -> Option<SummaryTable> {
+    path.exists().then(|| SummaryTable::read(path).ok()).flatten()
+}
+
+/// Pooled rows of a stats table: those whose every group column says `all`.
+fn pooled(t: &SummaryTable, group_columns: &[&str]) -> Vec<usize> {
+    let cols: Vec<Vec<String>> = group_columns.iter().filter(|c| t.df.column(c).is_ok()).map(|c| t.strs(c)).collect();
+    (0..t.height()).filter(|&r| cols.iter().all(|c| c[r] == crate::stats::groups::ALL)).collect()
+}
+
+/// Group columns a stats table may have besides its own.
+fn group_columns(t: &SummaryTable, own: &[&str]) -> Vec<String> {
+    t.df.get_column_names().iter().map(|c| c.to_string()).filter(|c| c != "planner" && !own.contains(&c.as_str())).collect()
+}
+
+/// Outcome rates per planner over the whole family (pooled rows of outcomes.csv).
+fn outcome_table(path: &Path) -> String {
+    let Some(t) = read(path) else { return String::new() };
+    let groups = group_columns(&t, &crate::stats::outcomes::COLUMNS);
+    let rows = pooled(&t, &groups.iter().map(String::as_str).collect::<Vec<_>>());
+    let (planner, outcome) = (t.strs("planner"), t.strs("outcome"));
+    let (runs, count, lo, hi) = (t.f64s("runs"), t.f64s("count"), t.f64s("wilson_low"), t.f64s("wilson_high"));
+    let mut labels: Vec<&String> = rows.iter().map(|&r| &planner[r]).collect();
+    labels.dedup();
+    let mut s = String::from("| planner | runs | success | collision | timeout | solver failure |\n|---|---|---|---|---|---|\n");
+    for l in labels {
+        let cell = |o: &str| {
+            rows.iter()
+                .find(|&&r| &planner[r] == l && outcome[r] == o)
+                .map(|&r| format!("{} ({} % [{}, {}])", count[r], fmt_num(100.0 * count[r] / runs[r]), fmt_num(100.0 * lo[r]), fmt_num(100.0 * hi[r])))
+                .unwrap_or_else(|| "–".into())
+        };
+        let n = rows.iter().find(|&&r| &planner[r] == l).map(|&r| runs[r]).unwrap_or(f64::NAN);
+        s += &format!("| {l} | {} | {} | {} | {} | {} |\n", fmt_num(n), cell("success"), cell("collision"), cell("timeout"), cell("solver_failure"));
+    }
+    s + "\n"
+}
+
+/// Table 2's columns per planner as medians over the family with bootstrap intervals.
+fn distribution_table(t: &SummaryTable, s: &Settings) -> String {
+    let planner = t.strs("planner");
+    let reached = t.strs("reached");
+    let mut labels = planner.clone();
+    labels.dedup();
+    labels.sort();
+    labels.dedup();
+    let mut out = format!("| planner | {} |\n|---|{}\n", TABLE.iter().map(|c| c.1).collect::<Vec<_>>().join(" | "), "---|".repeat(TABLE.len()));
+    for l in &labels {
+        let cells: Vec<String> = TABLE
+            .iter()
+            .map(|(c, _)| {
+                let v: Vec<f64> = t
+                    .f64s(c)
+                    .into_iter()
+                    .enumerate()
+                    .filter(|(r, x)| &planner[*r] == l && x.is_finite() && (*c != "t_final_s" || reached[*r] == "true"))
+                    .map(|(_, x)| x)
+                    .collect();
+                if v.is_empty() {
+                    return "–".into();
+                }
+                let (m, lo, hi) = median_interval(&v, s.bootstrap_resamples, s.confidence, s.bootstrap_seed);
+                format!("{} [{}, {}]", fmt_num(m), fmt_num(lo), fmt_num(hi))
+            })
+            .collect();
+        out += &format!("| {l} | {} |\n", cells.join(" | "));
+    }
+    out + "\n(median over the instances [bootstrap interval]; t_final over the runs that reached.)\n\n"
+}
+
+/// A pooled row of paired.csv.
+#[derive(Debug, Clone)]
+struct Paired {
+    a: String,
+    b: String,
+    metric: String,
+    better: String,
+    n: f64,
+    ratio: f64,
+    lo: f64,
+    hi: f64,
+    share_a: f64,
+    ties: f64,
+    p: f64,
+}
+
+impl Paired {
+    /// The same comparison read as B against A.
+    fn swapped(&self) -> Self {
+        Self {
+            a: self.b.clone(),
+            b: self.a.clone(),
+            ratio: 1.0 / self.ratio,
+            lo: 1.0 / self.hi,
+            hi: 1.0 / self.lo,
+            share_a: 1.0 - self.share_a - self.ties,
+            ..self.clone()
+        }
+    }
+}
+
+fn paired_rows(path: &Path) -> Vec<Paired> {
+    let Some(t) = read(path) else { return Vec::new() };
+    let groups = group_columns(&t, &crate::stats::paired::COLUMNS);
+    let rows = pooled(&t, &groups.iter().map(String::as_str).collect::<Vec<_>>());
+    let (a, b, m, better) = (t.strs("planner_a"), t.strs("planner_b"), t.strs("metric"), t.strs("better"));
+    let (n, r, lo, hi) = (t.f64s("n_pairs"), t.f64s("median_ratio"), t.f64s("ratio_ci_low"), t.f64s("ratio_ci_high"));
+    let (share, ties, p) = (t.f64s("share_a_better"), t.f64s("share_ties"), t.f64s("wilcoxon_p"));
+    rows.iter()
+        .map(|&k| Paired {
+            a: a[k].clone(),
+            b: b[k].clone(),
+            metric: m[k].clone(),
+            better: better[k].clone(),
+            n: n[k],
+            ratio: r[k],
+            lo: lo[k],
+            hi: hi[k],
+            share_a: share[k],
+            ties: ties[k],
+            p: p[k],
+        })
+        .collect()
+}
+
+/// Every planner pair and headline metric over the whole family.
+fn paired_table(rows: &[Paired]) -> String {
+    if rows.is_empty() {
+        return String::new();
+    }
+    let mut s = String::from("| A | B | metric | better | pairs | median ratio A/B [interval] | A better on | Wilcoxon p |\n|---|---|---|---|---|---|---|---|\n");
+    for r in rows {
+        s += &format!(
+            "| {} | {} | {} | {} | {} | {} [{}, {}] | {} | {} |\n",
+            r.a,
+            r.b,
+            r.metric,
+            r.better,
+            fmt_num(r.n),
+            fmt_num(r.ratio),
+            fmt_num(r.lo),
+            fmt_num(r.hi),
+            fmt_num((r.share_a * r.n).round()),
+            fmt_num(r.p)
+        );
+    }
+    s + "\n"
+}
+
+/// Table 2's "CNMPC ≤ DNMPC" on both readings of the cost, over the family.
+fn cnmpc_claims(rows: &[Paired]) -> Vec<Claim> {
+    ["avg_trajectory_cost", "avg_joint_plan_cost"]
+        .iter()
+        .filter_map(|metric| {
+            let r = rows.iter().filter(|r| &r.metric == metric).find_map(|r| match (r.a.as_str(), r.b.as_str()) {
+                ("cnmpc", "dnmpc") => Some(r.clone()),
+                ("dnmpc", "cnmpc") => Some(r.swapped()),
+                _ => None,
+            })?;
+            Some(note(format!(
+                "CNMPC cost ≤ DNMPC cost, {metric}: CNMPC lower on {} of {} instances; median ratio CNMPC/DNMPC {} [{}, {}]; Wilcoxon p = {}.",
+                fmt_num((r.share_a * r.n).round()),
+                fmt_num(r.n),
+                fmt_num(r.ratio),
+                fmt_num(r.lo),
+                fmt_num(r.hi),
+                fmt_num(r.p)
+            )))
+        })
+        .collect()
+}
