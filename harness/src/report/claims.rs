@@ -35,6 +35,16 @@ pub fn holds(cond: bool, text: impl FnOnce(&str) -> String) -> Claim {
     Claim { text: text(yes(cond)), holds: Some(cond) }
 }
 
+/// `c`, but with no verdict unless every value it rests on was measured (a planner absent from
+/// the experiment gives NaN, and a comparison with NaN is no evidence either way).
+pub fn known(values: &[f64], c: Claim) -> Claim {
+    if values.iter().all(|v| v.is_finite()) {
+        c
+    } else {
+        Claim { holds: None, ..c }
+    }
+}
+
 /// A sentence that reports numbers without a verdict.
 pub fn note(text: String) -> Claim {
     Claim { text, holds: None }
@@ -280,18 +290,27 @@ fn table2(t: &SummaryTable) -> Verdict {
     }
     let speedup = |l: &str| t.value(l, "avg_step_time_s").unwrap_or(f64::NAN) / dn_time;
     let cn_cost = t.value("cnmpc", "avg_trajectory_cost").unwrap_or(f64::NAN);
+    let luis_cost = t.value("luis_nlp", "avg_trajectory_cost").unwrap_or(f64::NAN);
+    let (cn_joint, dn_joint) =
+        (t.value("cnmpc", "avg_joint_plan_cost").unwrap_or(f64::NAN), t.value("dnmpc", "avg_joint_plan_cost").unwrap_or(f64::NAN));
     Verdict {
         paper: "Table 2: DNMPC 1.5411 / 0.0441 s, CNMPC 1.4926 / 0.3761 s, NMPC [22] 1.2198 / 0.4470 s (average trajectory cost / average computation time).".into(),
         comparison: s,
         claims: vec![
-            holds(cn_cost <= dn_cost, |y| format!("CNMPC cost ≤ DNMPC cost: {} ({} vs {}).", y, fmt_num(cn_cost), fmt_num(dn_cost))),
-            holds(speedup("cnmpc") >= 5.0, |y| format!("DNMPC (native) at least 5× faster per step than CNMPC: {} ({:.1}×).", y, speedup("cnmpc"))),
-            holds(speedup("luis_nlp") >= 5.0, |y| format!("DNMPC (native) at least 5× faster per step than luis_nlp: {} ({:.1}×).", y, speedup("luis_nlp"))),
-            holds(t.value("luis_nlp", "avg_trajectory_cost").unwrap_or(f64::NAN) <= cn_cost.min(dn_cost), |y| format!(
+            known(&[cn_cost, dn_cost], holds(cn_cost <= dn_cost, |y| format!("CNMPC cost ≤ DNMPC cost: {} ({} vs {}).", y, fmt_num(cn_cost), fmt_num(dn_cost)))),
+            known(&[cn_joint, dn_joint], holds(cn_joint <= dn_joint, |y| format!(
+                "CNMPC cost ≤ DNMPC cost on the committed joint plan (avg_joint_plan_cost, what CNMPC optimizes): {} ({} vs {}).",
+                y,
+                fmt_num(cn_joint),
+                fmt_num(dn_joint)
+            ))),
+            known(&[speedup("cnmpc")], holds(speedup("cnmpc") >= 5.0, |y| format!("DNMPC (native) at least 5× faster per step than CNMPC: {} ({:.1}×).", y, speedup("cnmpc")))),
+            known(&[speedup("luis_nlp")], holds(speedup("luis_nlp") >= 5.0, |y| format!("DNMPC (native) at least 5× faster per step than luis_nlp: {} ({:.1}×).", y, speedup("luis_nlp")))),
+            known(&[luis_cost, cn_cost, dn_cost], holds(luis_cost <= cn_cost.min(dn_cost), |y| format!(
                 "luis_nlp has the lowest cost of the three NMPC methods (paper: 1.2198): {} ({}).",
                 y,
-                fmt_num(t.value("luis_nlp", "avg_trajectory_cost").unwrap_or(f64::NAN))
-            )),
+                fmt_num(luis_cost)
+            ))),
             holds(all_reached(t), |y| format!("Every planner reaches the targets: {}.", y)),
         ],
     }
