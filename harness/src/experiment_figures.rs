@@ -21,7 +21,7 @@ use std::path::{Path, PathBuf};
 const OVERLAY: usize = 4;
 
 /// The axis label of a swept column.
-fn axis_label(column: &str) -> String {
+pub fn axis_label(column: &str) -> String {
     match column {
         "segments" => "M (control segments)".into(),
         "beta2" => "β2 (formation weight)".into(),

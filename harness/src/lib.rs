@@ -12,6 +12,7 @@ pub mod error;
 pub mod execute;
 pub mod experiment;
 pub mod experiment_figures;
+pub mod family_figures;
 pub mod fault;
 pub mod figures;
 pub mod lock;

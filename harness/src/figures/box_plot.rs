@@ -33,18 +33,7 @@ pub struct BoxStats {
     pub outliers: Vec<f64>,
 }
 
-/// The `p`-quantile (0 ≤ p ≤ 1) of sorted values, type 7.
-pub fn quantile(sorted: &[f64], p: f64) -> f64 {
-    match sorted.len() {
-        0 => f64::NAN,
-        n => {
-            let h = (n - 1) as f64 * p.clamp(0.0, 1.0);
-            let (lo, frac) = (h.floor() as usize, h - h.floor());
-            let hi = (lo + 1).min(n - 1);
-            sorted[lo] + frac * (sorted[hi] - sorted[lo])
-        }
-    }
-}
+pub use crate::stats::bootstrap::quantile;
 
 impl BoxStats {
     /// The summary of the finite values among `values` (`None` if there are none; a run that

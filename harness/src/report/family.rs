@@ -179,11 +179,26 @@ fn outcome_table(path: &Path) -> String {
         let cell = |o: &str| {
             rows.iter()
                 .find(|&&r| &planner[r] == l && outcome[r] == o)
-                .map(|&r| format!("{} ({} % [{}, {}])", count[r], fmt_num(100.0 * count[r] / runs[r]), fmt_num(100.0 * lo[r]), fmt_num(100.0 * hi[r])))
+                .map(|&r| {
+                    format!(
+                        "{} ({} % [{}, {}])",
+                        count[r],
+                        fmt_num(100.0 * count[r] / runs[r]),
+                        fmt_num(100.0 * lo[r]),
+                        fmt_num(100.0 * hi[r])
+                    )
+                })
                 .unwrap_or_else(|| "–".into())
         };
         let n = rows.iter().find(|&&r| &planner[r] == l).map(|&r| runs[r]).unwrap_or(f64::NAN);
-        s += &format!("| {l} | {} | {} | {} | {} | {} |\n", fmt_num(n), cell("success"), cell("collision"), cell("timeout"), cell("solver_failure"));
+        s += &format!(
+            "| {l} | {} | {} | {} | {} | {} |\n",
+            fmt_num(n),
+            cell("success"),
+            cell("collision"),
+            cell("timeout"),
+            cell("solver_failure")
+        );
     }
     s + "\n"
 }
@@ -196,7 +211,8 @@ fn distribution_table(t: &SummaryTable, s: &Settings) -> String {
     labels.dedup();
     labels.sort();
     labels.dedup();
-    let mut out = format!("| planner | {} |\n|---|{}\n", TABLE.iter().map(|c| c.1).collect::<Vec<_>>().join(" | "), "---|".repeat(TABLE.len()));
+    let mut out =
+        format!("| planner | {} |\n|---|{}\n", TABLE.iter().map(|c| c.1).collect::<Vec<_>>().join(" | "), "---|".repeat(TABLE.len()));
     for l in &labels {
         let cells: Vec<String> = TABLE
             .iter()
@@ -280,7 +296,9 @@ fn paired_table(rows: &[Paired]) -> String {
     if rows.is_empty() {
         return String::new();
     }
-    let mut s = String::from("| A | B | metric | better | pairs | median ratio A/B [interval] | A better on | Wilcoxon p |\n|---|---|---|---|---|---|---|---|\n");
+    let mut s = String::from(
+        "| A | B | metric | better | pairs | median ratio A/B [interval] | A better on | Wilcoxon p |\n|---|---|---|---|---|---|---|---|\n",
+    );
     for r in rows {
         s += &format!(
             "| {} | {} | {} | {} | {} | {} [{}, {}] | {} | {} |\n",

@@ -88,26 +88,28 @@ fn flight_sim(t: &SummaryTable, dir: &Path) -> Verdict {
             .into(),
         comparison: table,
         claims: vec![
-            holds(ipopt_max < 40.0, |y| format!(
-                "Every UAV's largest single-step time with Ipopt is below 40 ms (Δ): {} (max {ipopt_max:.1} ms).",
-                y
-            )),
-            holds((7.1..=28.4).contains(&ipopt_mean), |y| format!(
-                "Mean per-UAV time with Ipopt within 2× of the paper's ≈ 14.2 ms: {} ({ipopt_mean:.1} ms).",
-                y
-            )),
+            holds(ipopt_max < 40.0, |y| {
+                format!("Every UAV's largest single-step time with Ipopt is below 40 ms (Δ): {} (max {ipopt_max:.1} ms).", y)
+            }),
+            holds((7.1..=28.4).contains(&ipopt_mean), |y| {
+                format!("Mean per-UAV time with Ipopt within 2× of the paper's ≈ 14.2 ms: {} ({ipopt_mean:.1} ms).", y)
+            }),
             note(format!("The native solver's largest single-step time: {native_max:.2} ms.")),
             holds(reached.iter().all(|r| r == "true"), |y| format!("Every flight on the quadrotor plant reaches all targets: {}.", y)),
-            holds(sep.iter().all(|d| *d >= 0.2), |y| format!(
-                "Inter-UAV distance stays above 0.2 on every flight: {} (min {}).",
-                y,
-                fmt_num(sep.iter().copied().fold(f64::INFINITY, f64::min))
-            )),
-            holds(obs.iter().all(|d| *d >= 0.38), |y| format!(
-                "Obstacle distance stays within 5 % of the 0.4 radius (a soft penalty grazes it, as in simulation): {} (min {}).",
-                y,
-                fmt_num(obs.iter().copied().fold(f64::INFINITY, f64::min))
-            )),
+            holds(sep.iter().all(|d| *d >= 0.2), |y| {
+                format!(
+                    "Inter-UAV distance stays above 0.2 on every flight: {} (min {}).",
+                    y,
+                    fmt_num(sep.iter().copied().fold(f64::INFINITY, f64::min))
+                )
+            }),
+            holds(obs.iter().all(|d| *d >= 0.38), |y| {
+                format!(
+                    "Obstacle distance stays within 5 % of the 0.4 radius (a soft penalty grazes it, as in simulation): {} (min {}).",
+                    y,
+                    fmt_num(obs.iter().copied().fold(f64::INFINITY, f64::min))
+                )
+            }),
         ],
     }
 }
