@@ -85,11 +85,25 @@ enum Command {
         #[arg(long)]
         instance: PathBuf,
     },
-    /// Write a scenario: N UAVs in a grid or line crossing K seeded random cylinders.
+    /// Write a scenario: N UAVs in a grid or line crossing K seeded random cylinders, or
+    /// instance K of a scenario family (--family).
     Gen {
         /// Number of UAVs, 1..=100000 (the documented maximum of a scenario).
-        #[arg(long, value_parser = RangedU64ValueParser::<usize>::new().range(1..=planners::scenario::validate::limits::MAX_UAVS as u64))]
-        uavs: usize,
+        #[arg(long, required_unless_present = "family", value_parser = RangedU64ValueParser::<usize>::new().range(1..=planners::scenario::validate::limits::MAX_UAVS as u64))]
+        uavs: Option<usize>,
+        /// Write instance --instance of this scenario family instead: paper_layouts,
+        /// perturbed, antipodal, random_transitions or forest (parameters with --param).
+        #[arg(long, value_name = "KIND", conflicts_with_all = ["uavs", "obstacles", "rows", "radius", "all_to_all", "time_cap", "spacing", "formation"])]
+        family: Option<String>,
+        /// A family parameter KEY=VALUE (a TOML value; a bare word is a string); repeatable.
+        #[arg(long = "param", value_name = "KEY=VALUE", requires = "family")]
+        params: Vec<String>,
+        /// The family member to write (0-based).
+        #[arg(long, default_value_t = 0, requires = "family")]
+        instance: usize,
+        /// The family's base scenario (default: the paper's, experiments/scenarios/paper_3uav.toml).
+        #[arg(long, value_name = "FILE", requires = "family")]
+        base: Option<PathBuf>,
         #[arg(long, value_enum, default_value = "grid")]
         formation: FormationKind,
         /// Number of obstacles, 0..=10000.
@@ -213,13 +227,40 @@ fn dispatch(cmd: Command) -> Result<()> {
             crate::report::write_report(&experiments, &results)?;
             println(&format!("wrote {}", results.join("REPORT.md").display()))
         }
-        Command::Gen { uavs, formation, obstacles, seed, spacing, rows, radius, all_to_all, time_cap, out } => {
+        Command::Gen {
+            uavs,
+            family,
+            params,
+            instance,
+            base,
+            formation,
+            obstacles,
+            seed,
+            spacing,
+            rows,
+            radius,
+            all_to_all,
+            time_cap,
+            out,
+        } => {
             if let Some(path) = &out {
                 crate::paths::check_out_file("--out", path)?;
             }
-            let spec =
-                GenSpec { uavs, formation, obstacles, seed, spacing_m: spacing, rows, radius_m: radius, all_to_all, time_cap_s: time_cap };
-            let text = generate(&spec)?;
+            let uavs = uavs.unwrap_or(0);
+            let text = match &family {
+                Some(kind) => crate::scenario_gen::generate_family(kind, &params, seed, instance, base.as_deref())?,
+                None => generate(&GenSpec {
+                    uavs,
+                    formation,
+                    obstacles,
+                    seed,
+                    spacing_m: spacing,
+                    rows,
+                    radius_m: radius,
+                    all_to_all,
+                    time_cap_s: time_cap,
+                })?,
+            };
             if all_to_all && uavs > crate::scenario_gen::ALL_TO_ALL_MAX_UAVS {
                 eprintln(&format!(
                     "swarmbench gen: warning: {uavs} UAVs all-to-all: every step costs O(n²) = {:.1e} pair terms",

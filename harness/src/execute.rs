@@ -197,7 +197,8 @@ pub fn execute(exp: &Experiment, opts: &ExecuteOptions) -> Result<Outcome> {
         runs: infos,
     };
     let scenarios: Vec<_> = selected.iter().map(|(_, r)| r.scenario.clone()).collect();
-    let summaries = write_results(stage.path(), &exp.name, &exp.description, &scenarios, &runs)?;
+    let families: Vec<_> = selected.iter().map(|(_, r)| r.family.clone()).collect();
+    let summaries = write_results(stage.path(), &exp.name, &exp.description, &scenarios, &runs, &families)?;
     crate::experiment_figures::write(stage.path(), exp, &scenarios, &runs, &summaries)?;
     if exp.export_trajectories {
         crate::trajectory_export::write(&stage.path().join("export"), &scenarios, &runs)?;

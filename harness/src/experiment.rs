@@ -15,8 +15,15 @@
 //! delay_s = 0.0
 //! loss_probability = 0.0
 //!
+//! [family]                                # optional: a scenario family on `scenario` as its
+//! kind = "random_transitions"             # base (crate::families); one run per instance
+//! instances = 8                           # (× sweep values × seeds × planners)
+//! seed = 0
+//! uavs = 4                                # the kind's own parameters
+//!
 //! [sweep]                                 # one run per value (× seeds × planners)
-//! parameter = "scenario.horizon.segments" # scenario.<path>, planner.<path> or comm.<field>
+//! parameter = "scenario.horizon.segments" # scenario.<path>, planner.<path>, comm.<field>
+//!                                         # or family.<param>
 //! values = [1, 2, 4, 5, 10, 20]           # or parameter = "scenario" and values = scenario
 //!                                         # files (relative to this file): one run per file
 //!
@@ -28,6 +35,7 @@
 //! ```
 
 use crate::comm::CommSpec;
+use crate::families::{FamilySpec, FamilyTag};
 use crate::tables::Cell;
 use planners::error::{from_toml, read_file};
 use planners::planner::parse_params;
@@ -58,6 +66,8 @@ struct ExperimentFile {
     comm: toml::Table,
     #[serde(default)]
     sweep: Option<Sweep>,
+    #[serde(default)]
+    family: Option<toml::Table>,
     #[serde(rename = "planner")]
     planners: Vec<PlannerSpec>,
 }
@@ -123,6 +133,9 @@ pub struct RunSpec {
     pub seed: u64,
     /// (column, value) of the swept parameter, if any.
     pub sweep: Option<(String, Cell)>,
+    /// The family member this run flies (the `family`, `instance` and `rejected_draws`
+    /// columns), if the experiment has a `[family]`.
+    pub family: Option<FamilyTag>,
 }
 
 /// A loaded and validated experiment, expanded into its runs.
@@ -144,6 +157,8 @@ pub struct Experiment {
     /// Whether the results get every UAV's trajectories for a flight stack (`export/`).
     pub export_trajectories: bool,
     pub sweep: Option<Sweep>,
+    /// The `[family]` section as written (before any sweep override).
+    pub family: Option<FamilySpec>,
     pub planners: Vec<PlannerSpec>,
     pub runs: Vec<RunSpec>,
 }
@@ -222,10 +237,19 @@ impl Experiment {
         let mut scenario_hash_input = sha256_hex(scenario_text.as_bytes());
         if let Some(sw) = &raw.sweep {
             let root = sw.parameter.split('.').next().unwrap_or("");
-            if !sw.swaps_scenario() && (!matches!(root, "scenario" | "planner" | "comm") || !sw.parameter.contains('.')) {
+            if !sw.swaps_scenario() && (!matches!(root, "scenario" | "planner" | "comm" | "family") || !sw.parameter.contains('.')) {
                 return Err(bad(
                     "sweep.parameter".into(),
-                    format!("expected `scenario`, `scenario.<path>`, `planner.<path>` or `comm.<field>`, got `{}`", sw.parameter),
+                    format!(
+                        "expected `scenario`, `scenario.<path>`, `planner.<path>`, `comm.<field>` or `family.<param>`, got `{}`",
+                        sw.parameter
+                    ),
+                ));
+            }
+            if root == "family" && raw.family.is_none() {
+                return Err(bad(
+                    "sweep.parameter".into(),
+                    format!("`{}` sweeps a family parameter, but there is no [family]", sw.parameter),
                 ));
             }
             if sw.values.is_empty() {
@@ -242,6 +266,7 @@ impl Experiment {
                 }
             }
         }
+        let family = raw.family.as_ref().map(FamilySpec::from_table).transpose().map_err(|e| bad(e.field, e.reason))?;
         let seeds = if raw.seeds.is_empty() { vec![raw.seed] } else { raw.seeds.clone() };
         let values: Vec<Option<(usize, &toml::Value)>> = match &raw.sweep {
             Some(sw) => sw.values.iter().enumerate().map(Some).collect(),
@@ -252,6 +277,7 @@ impl Experiment {
         for value in &values {
             let mut scen_table = scenario_table.clone();
             let mut comm_table = raw.comm.clone();
+            let mut family_table = raw.family.clone().unwrap_or_default();
             let mut planner_override = None;
             if let (Some(sw), Some((vi, v))) = (&raw.sweep, value) {
                 let field = format!("sweep.values[{vi}]");
@@ -260,6 +286,7 @@ impl Experiment {
                     _ if sw.swaps_scenario() => Ok(()),
                     "scenario" => set_path(&mut scen_table, rest, (*v).clone()),
                     "comm" => set_path(&mut comm_table, rest, (*v).clone()),
+                    "family" => set_path(&mut family_table, rest, (*v).clone()),
                     _ => {
                         planner_override = Some((rest.to_string(), (*v).clone()));
                         Ok(())
@@ -284,24 +311,53 @@ impl Experiment {
             };
             let comm: CommSpec = parse_params(&comm_table).map_err(|e| bad(format!("comm.{}", e.field), e.reason))?;
             comm.validate().map_err(|e| bad(e.field, e.reason))?;
-            for &seed in &seeds {
-                for (k, p) in raw.planners.iter().enumerate() {
-                    let mut params = p.params.clone();
-                    if let Some((path, v)) = &planner_override {
-                        set_path(&mut params, path, v.clone()).map_err(|e| bad("sweep.parameter".into(), e))?;
+            // The family's instances on this value's base scenario, or the base alone.
+            let flights: Vec<(Scenario, Option<FamilyTag>)> = match &family {
+                None => vec![(run_scenario, None)],
+                Some(_) => {
+                    let spec =
+                        FamilySpec::from_table(&family_table).and_then(|f| f.expand(&run_scenario).map(|inst| (f, inst))).map_err(|e| {
+                            match (value, raw.sweep.as_ref().filter(|s| s.parameter.starts_with("family."))) {
+                                (Some((vi, v)), Some(sw)) => {
+                                    bad(format!("sweep.values[{vi}]"), format!("{} = {v}: {}: {}", sw.parameter, e.field, e.reason))
+                                }
+                                _ => bad(e.field, e.reason),
+                            }
+                        })?;
+                    let (f, instances) = spec;
+                    instances
+                        .into_iter()
+                        .map(|i| {
+                            scenario_hash_input.push_str(&sha256_hex(i.text.as_bytes()));
+                            let tag = FamilyTag { kind: f.kind.clone(), instance: i.index, rejected_draws: i.rejected_draws };
+                            (i.scenario, Some(tag))
+                        })
+                        .collect()
+                }
+            };
+            for (flight, tag) in &flights {
+                for &seed in &seeds {
+                    for (k, p) in raw.planners.iter().enumerate() {
+                        let mut params = p.params.clone();
+                        if let Some((path, v)) = &planner_override {
+                            set_path(&mut params, path, v.clone()).map_err(|e| bad("sweep.parameter".into(), e))?;
+                        }
+                        let built = registry::build(&p.kind, flight, &params, &build_context).map_err(|e| {
+                            let at = tag.as_ref().map(|t| format!(" (family instance {})", t.instance)).unwrap_or_default();
+                            bad(format!("planner[{k}].params.{}", e.field), format!("{}{at}", e.reason))
+                        })?;
+                        runs.push(RunSpec {
+                            label: p.label().to_string(),
+                            kind: p.kind.clone(),
+                            params,
+                            resolved_params: built.resolved_params,
+                            scenario: flight.clone(),
+                            comm,
+                            seed,
+                            sweep: raw.sweep.as_ref().zip(*value).map(|(sw, (_, v))| (sw.column().to_string(), cell_of(v))),
+                            family: tag.clone(),
+                        });
                     }
-                    let built = registry::build(&p.kind, &run_scenario, &params, &build_context)
-                        .map_err(|e| bad(format!("planner[{k}].params.{}", e.field), e.reason))?;
-                    runs.push(RunSpec {
-                        label: p.label().to_string(),
-                        kind: p.kind.clone(),
-                        params,
-                        resolved_params: built.resolved_params,
-                        scenario: run_scenario.clone(),
-                        comm,
-                        seed,
-                        sweep: raw.sweep.as_ref().zip(*value).map(|(sw, (_, v))| (sw.column().to_string(), cell_of(v))),
-                    });
                 }
             }
         }
@@ -310,8 +366,9 @@ impl Experiment {
             name: raw.name,
             description: raw.description,
             scenario_file,
-            // With a scenario sweep, every swept file's bytes decide whether results are current.
-            scenario_sha256: if swept_files.is_empty() {
+            // With a scenario sweep, every swept file's bytes decide whether results are current;
+            // with a family, every generated instance's text too.
+            scenario_sha256: if swept_files.is_empty() && family.is_none() {
                 sha256_hex(scenario_text.as_bytes())
             } else {
                 sha256_hex(scenario_hash_input.as_bytes())
@@ -322,6 +379,7 @@ impl Experiment {
             record_predictions: raw.record_predictions,
             export_trajectories: raw.export_trajectories,
             sweep: raw.sweep,
+            family,
             planners: raw.planners,
             runs,
         })
@@ -378,6 +436,63 @@ mod tests {
         let e = write(d.path(), "e.toml", "name = \"sw\"\nscenario = \"s.toml\"\n[sweep]\nparameter = \"scenario.horizon.segments\"\nvalues = [2, 3]\n[[planner]]\nkind = \"dnmpc\"\n");
         let err = Experiment::load(&e).unwrap_err().to_string();
         assert!(err.contains("sweep.values[1]") && err.contains("not divisible"), "{err}");
+    }
+
+    #[test]
+    fn a_family_expands_into_instances_times_sweep_values_times_seeds_times_planners() {
+        let d = tempfile::tempdir().unwrap();
+        write(d.path(), "s.toml", SCEN);
+        let e = write(d.path(), "e.toml", "name = \"f\"\nscenario = \"s.toml\"\nseeds = [1, 2]\n[family]\nkind = \"random_transitions\"\ninstances = 3\nseed = 7\n[sweep]\nparameter = \"family.uavs\"\nvalues = [2, 4]\n[[planner]]\nkind = \"dnmpc\"\n[[planner]]\nkind = \"apf\"\n");
+        let exp = Experiment::load(&e).unwrap();
+        assert_eq!(exp.runs.len(), 2 * 3 * 2 * 2);
+        let r = &exp.runs[14];
+        // value 1 (n = 4), instance 0, seed 2, planner dnmpc.
+        assert_eq!((r.scenario.n_uavs(), r.seed, r.label.as_str()), (4, 2, "dnmpc"));
+        assert_eq!(
+            r.family,
+            Some(FamilyTag { kind: "random_transitions".into(), instance: 0, rejected_draws: r.family.as_ref().unwrap().rejected_draws })
+        );
+        assert_eq!(r.sweep, Some(("uavs".into(), Cell::F64(4.0))));
+        assert_eq!(exp.runs[4].family.as_ref().unwrap().instance, 1);
+        // Runs of one instance share the scenario across seeds and planners.
+        let text = |k: usize| toml::to_string(&exp.runs[k].scenario).unwrap();
+        assert_eq!(text(0), text(3));
+        assert_ne!(text(0), text(4));
+        // Instance k of the experiment is what `gen --family … --instance k` writes.
+        let written =
+            crate::scenario_gen::generate_family("random_transitions", &["uavs=4".into()], 7, 2, Some(&d.path().join("s.toml"))).unwrap();
+        let alone = Scenario::from_toml_str(Path::new("gen.toml"), &written).unwrap();
+        assert_eq!(toml::to_string(&alone).unwrap(), toml::to_string(&exp.runs[12 + 2 * 4].scenario).unwrap());
+        assert_eq!(exp.runs[12 + 2 * 4].family.as_ref().unwrap().instance, 2);
+        // The family's seed is part of the scenario hash (the up-to-date check).
+        let e2 = write(d.path(), "e2.toml", &std::fs::read_to_string(&e).unwrap().replace("seed = 7", "seed = 8"));
+        assert_ne!(Experiment::load(&e2).unwrap().scenario_sha256, exp.scenario_sha256);
+        assert_eq!(Experiment::load(&e).unwrap().scenario_sha256, exp.scenario_sha256);
+    }
+
+    #[test]
+    fn bad_family_input_names_the_file_and_the_field() {
+        let d = tempfile::tempdir().unwrap();
+        write(d.path(), "s.toml", SCEN);
+        let err = |family: &str, sweep: &str| {
+            let e = write(
+                d.path(),
+                "bad.toml",
+                &format!("name = \"f\"\nscenario = \"s.toml\"\n{family}\n{sweep}\n[[planner]]\nkind = \"dnmpc\"\n"),
+            );
+            let msg = Experiment::load(&e).unwrap_err().to_string();
+            assert!(msg.contains("bad.toml"), "{msg}");
+            msg
+        };
+        let f = "[family]\nkind = \"antipodal\"";
+        assert!(err(&format!("{f}\ninstances = 0"), "").contains("family.instances"));
+        assert!(err(&format!("{f}"), "").contains("family.instances"));
+        assert!(err(&format!("{f}\ninstances = 2\nradius_m = -1"), "").contains("family.radius_m"));
+        assert!(err("[family]\nkind = \"tornado\"\ninstances = 2", "").contains("family.kind"));
+        let m = err(&format!("{f}\ninstances = 2"), "[sweep]\nparameter = \"family.uavs\"\nvalues = [4, 400]");
+        assert!(m.contains("sweep.values[1]") && m.contains("family.uavs"), "{m}");
+        let m = err("", "[sweep]\nparameter = \"family.uavs\"\nvalues = [4]");
+        assert!(m.contains("sweep.parameter") && m.contains("no [family]"), "{m}");
     }
 
     #[test]

@@ -71,8 +71,13 @@ fn lines(summaries: &[Summary], metric: impl Fn(&Summary) -> f64) -> Vec<NamedSe
 /// Writes the experiment's figures into `dir`; returns the files.
 pub fn write(dir: &Path, exp: &Experiment, scenarios: &[Scenario], runs: &[RunRecord], summaries: &[Summary]) -> Result<Vec<PathBuf>> {
     let Some(sweep) = &exp.sweep else {
-        let mut out = write_run_figures(dir, &exp.scenario, runs)?;
-        out.extend(flight_figures(dir, &exp.scenario, runs)?);
+        // A family flies many scenarios: the run figures show the first one's runs, on it.
+        let (scenario, runs) = match (&exp.family, scenarios.first()) {
+            (Some(_), Some(first)) => (first, &runs[..scenarios.iter().take_while(|s| s.name == first.name).count()]),
+            _ => (&exp.scenario, runs),
+        };
+        let mut out = write_run_figures(dir, scenario, runs)?;
+        out.extend(flight_figures(dir, scenario, runs)?);
         return Ok(out);
     };
     let mut out = mismatch_figure(dir, exp, scenarios, runs)?;

@@ -12,6 +12,7 @@ pub mod error;
 pub mod execute;
 pub mod experiment;
 pub mod experiment_figures;
+pub mod families;
 pub mod fault;
 pub mod figures;
 pub mod lock;

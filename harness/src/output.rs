@@ -5,6 +5,7 @@
 //! Each step counts as a file operation for fault injection ([`crate::fault`]).
 
 use crate::error::{Error, Result};
+use crate::families::FamilyTag;
 use crate::metrics::{step_rows, summarize, Summary};
 use crate::records::RunRecord;
 use crate::tables::{csv_bytes, frame, markdown, parquet_bytes, Row};
@@ -75,12 +76,25 @@ pub const MARKDOWN_COLUMNS: &[&str] = &[
 
 /// Writes summary.{csv,parquet,md} and steps.parquet into `dir` (a staging folder; the
 /// manifest is written by [`crate::staging::Staging::commit`], last).
-/// `scenarios[k]` is the scenario run `k` flew (sweeps may change it).
-pub fn write_results(dir: &Path, title: &str, description: &str, scenarios: &[Scenario], runs: &[RunRecord]) -> Result<Vec<Summary>> {
+/// `scenarios[k]` is the scenario run `k` flew (sweeps and families change it), `families[k]`
+/// its family member, whose `family`, `instance` and `rejected_draws` columns go before `run`
+/// in its summary and step rows (an experiment without a family has no such columns).
+pub fn write_results(
+    dir: &Path,
+    title: &str,
+    description: &str,
+    scenarios: &[Scenario],
+    runs: &[RunRecord],
+    families: &[Option<FamilyTag>],
+) -> Result<Vec<Summary>> {
     let summaries: Vec<Summary> = runs.iter().zip(scenarios).map(|(r, s)| summarize(r, s)).collect();
-    let rows: Vec<Row> = summaries.iter().map(|s| s.row()).collect();
+    let tagged = |k: usize, row: Row| match families.get(k).and_then(Option::as_ref) {
+        Some(t) => t.tag(row),
+        None => row,
+    };
+    let rows: Vec<Row> = summaries.iter().enumerate().map(|(k, s)| tagged(k, s.row())).collect();
     let mut summary = frame(&rows)?;
-    let steps: Vec<Row> = runs.iter().flat_map(step_rows).collect();
+    let steps: Vec<Row> = runs.iter().enumerate().flat_map(|(k, r)| step_rows(r).into_iter().map(move |row| tagged(k, row))).collect();
     let mut steps_df = frame(&steps)?;
     write_file(&dir.join("summary.csv"), &csv_bytes(&mut summary)?)?;
     write_file(&dir.join("summary.parquet"), &parquet_bytes(&mut summary)?)?;
@@ -88,6 +102,9 @@ pub fn write_results(dir: &Path, title: &str, description: &str, scenarios: &[Sc
     let mut md_columns: Vec<&str> = MARKDOWN_COLUMNS.to_vec();
     if let Some((col, _)) = runs.first().and_then(|r| r.sweep.as_ref()) {
         md_columns.insert(1, col.as_str());
+    }
+    if families.iter().any(Option::is_some) {
+        md_columns.insert(1, "instance");
     }
     if runs.iter().any(|r| r.seed != runs[0].seed) {
         md_columns.insert(1, "seed");

@@ -180,10 +180,14 @@ pub fn merge(dirs: &[PathBuf], out: &Path) -> Result<usize> {
     write_file(&dir.join("summary.csv"), &csv_bytes(&mut summary)?)?;
     write_file(&dir.join("summary.parquet"), &parquet_bytes(&mut summary)?)?;
     write_file(&dir.join("steps.parquet"), &parquet_bytes(&mut steps)?)?;
+    let mut md_columns = MARKDOWN_COLUMNS.to_vec();
+    if summary.column("instance").is_ok() {
+        md_columns.insert(1, "instance");
+    }
     let md = format!(
         "# {name}\n\nMerged from {} shard folders (see manifest.json).\n\n{}",
         dirs.len(),
-        markdown(&rows_of(&summary), MARKDOWN_COLUMNS)
+        markdown(&rows_of(&summary), &md_columns)
     );
     write_file(&dir.join("summary.md"), md.as_bytes())?;
     let manifest = serde_json::json!({
