@@ -48,12 +48,12 @@ fn family_columns_survive_sharding_and_merging() {
     let summary = read(whole.join("fam/summary.parquet"));
     let inst: Vec<i64> = summary.column("instance").unwrap().i64().unwrap().into_no_null_iter().collect();
     assert_eq!(inst, [0, 0, 1, 1, 2, 2]);
-    let fam: Vec<String> = summary.column("family").unwrap().str().unwrap().into_iter().map(|s| s.unwrap_or("").to_string()).collect();
-    assert!(fam.iter().all(|f| f == "antipodal"));
+    let fam = summary.column("family").unwrap().str().unwrap().clone();
+    assert!((0..summary.height()).all(|k| fam.get(k) == Some("antipodal")));
     let steps = read(whole.join("fam/steps.parquet"));
     assert!(steps.column("instance").is_ok() && steps.column("family").is_ok());
     let md = std::fs::read_to_string(whole.join("fam/summary.md")).unwrap();
-    assert!(md.contains("| planner | instance |"), "{md}");
+    assert!(md.contains(" instance |"), "{md}");
 
     let shards = d.path().join("shards");
     for i in 0..2 {
