@@ -486,7 +486,7 @@ mod tests {
         };
         let f = "[family]\nkind = \"antipodal\"";
         assert!(err(&format!("{f}\ninstances = 0"), "").contains("family.instances"));
-        assert!(err(&format!("{f}"), "").contains("family.instances"));
+        assert!(err(f, "").contains("family.instances"));
         assert!(err(&format!("{f}\ninstances = 2\nradius_m = -1"), "").contains("family.radius_m"));
         assert!(err("[family]\nkind = \"tornado\"\ninstances = 2", "").contains("family.kind"));
         let m = err(&format!("{f}\ninstances = 2"), "[sweep]\nparameter = \"family.uavs\"\nvalues = [4, 400]");
