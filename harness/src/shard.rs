@@ -180,13 +180,17 @@ pub fn merge(dirs: &[PathBuf], out: &Path) -> Result<usize> {
     write_file(&dir.join("summary.csv"), &csv_bytes(&mut summary)?)?;
     write_file(&dir.join("summary.parquet"), &parquet_bytes(&mut summary)?)?;
     write_file(&dir.join("steps.parquet"), &parquet_bytes(&mut steps)?)?;
+    let mut md_columns = MARKDOWN_COLUMNS.to_vec();
+    if summary.column("instance").is_ok() {
+        md_columns.insert(1, "instance");
+    }
     // The same outcome and paired tables as an unsharded run, from the merged rows.
     let sweep = manifests[0]["sweep_parameter"].as_str().map(crate::experiment::Sweep::column_of);
     crate::output::write_stats_tables(dir, &rows_of(&summary), sweep)?;
     let md = format!(
         "# {name}\n\nMerged from {} shard folders (see manifest.json).\n\n{}",
         dirs.len(),
-        markdown(&rows_of(&summary), MARKDOWN_COLUMNS)
+        markdown(&rows_of(&summary), &md_columns)
     );
     write_file(&dir.join("summary.md"), md.as_bytes())?;
     let manifest = serde_json::json!({
