@@ -46,3 +46,21 @@ test-no-ipopt:
 
 bench: deps
 	$(CARGO) bench --locked -p harness --bench dnmpc_step --bench planner_step
+
+# test-slurm: installs munge and SLURM if missing (no recommends: 9 packages instead of 42),
+# builds the binary, then tests/slurm/test_slurm.sh starts munged, slurmctld and slurmd in a
+# temporary folder, runs SLURM_EXPERIMENT as a SLURM_SHARDS-task job array with
+# experiments/slurm_sweep.sbatch, merges, compares with an unsharded run, and stops them.
+SLURM_APT_PACKAGES := munge slurm-wlm
+SLURM_EXPERIMENT ?= tests/slurm/sweep_beta2_small.toml
+SLURM_SHARDS ?= 4
+
+.PHONY: test-slurm
+test-slurm: deps
+	@missing=""; for p in $(SLURM_APT_PACKAGES); do dpkg -s $$p >/dev/null 2>&1 || missing="$$missing $$p"; done; \
+	if [ -n "$$missing" ]; then \
+	  echo "installing:$$missing"; \
+	  $(SUDO) apt-get update -q && $(SUDO) env DEBIAN_FRONTEND=noninteractive apt-get install -y -q --no-install-recommends $$missing; \
+	fi
+	$(CARGO) build $(RELEASE) --bin swarmbench
+	$(SUDO) tests/slurm/test_slurm.sh $(BIN) $(SLURM_EXPERIMENT) $(SLURM_SHARDS)

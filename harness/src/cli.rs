@@ -68,6 +68,9 @@ enum Command {
         #[arg(long)]
         out: PathBuf,
     },
+    /// Compare two results folders' summary and step tables in every non-timing column
+    /// (e.g. a merged sharded run against an unsharded one); exit 1 if any cell differs.
+    Compare { a: PathBuf, b: PathBuf },
     /// List the registered planners and the experiment files.
     List {
         #[arg(long, default_value = "experiments")]
@@ -150,6 +153,10 @@ fn dispatch(cmd: Command) -> Result<()> {
             crate::paths::check_out_dir("--out", &out)?;
             let n = crate::shard::merge(&dirs, &out)?;
             println(&format!("merged {n} runs into {}", out.display()))
+        }
+        Command::Compare { a, b } => {
+            let tables = crate::compare_rows::compare_folders(&a, &b)?;
+            println(&crate::compare_rows::verdict(&a, &b, &tables)?)
         }
         Command::Run { experiment, out, dump_instances, force, shard, no_external } => {
             let exp = Experiment::load(&experiment)?;

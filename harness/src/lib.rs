@@ -8,6 +8,7 @@
 //! command line.
 
 pub mod cli;
+pub mod compare_rows;
 pub mod error;
 pub mod execute;
 pub mod experiment;

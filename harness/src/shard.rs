@@ -43,7 +43,7 @@ impl FromStr for Shard {
     }
 }
 
-fn read_parquet(path: &Path) -> Result<DataFrame> {
+pub(crate) fn read_parquet(path: &Path) -> Result<DataFrame> {
     let f = std::fs::File::open(path).map_err(Error::io(format!("opening {}", path.display())))?;
     ParquetReader::new(f).finish().map_err(|e| Error::Run(format!("reading {}: {e}", path.display())))
 }

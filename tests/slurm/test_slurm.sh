@@ -26,7 +26,8 @@ port="${SLURM_TEST_PORT:-16817}"
 cd "$(dirname "$0")/../.."   # the repository root: where users run sbatch from
 sbatch_script=experiments/slurm_sweep.sbatch
 
-say() { echo "test-slurm: $*"; }
+t0=$(date +%s)
+say() { echo "test-slurm: [+$(( $(date +%s) - t0 )) s] $*"; }
 fail() { echo "test-slurm: FAILED: $*" >&2; exit 1; }
 [ "$(id -u)" -eq 0 ] || fail "must run as root (it starts slurmctld, slurmd and munged)"
 [ -x "$bin" ] || fail "$bin is not an executable"
@@ -89,7 +90,6 @@ wait_for() {
   done
 }
 
-start=$(date +%s)
 mkdir -p "$tmp"/{log,munge,state,spool,reference,shards,merged}
 
 say "reference: $experiment unsharded"
@@ -181,4 +181,4 @@ made=( "$tmp/shards/$array/$name"/shard-*-of-"$shards" )
 say "compare the merged rows with the unsharded run's"
 "$bin" compare "$tmp/reference/$name" "$tmp/merged/$name" || fail "merged rows differ from the unsharded run's"
 ok=1
-say "passed: $shards array tasks, merged, same rows as unsharded ($(( $(date +%s) - start )) s)"
+say "passed: $shards array tasks, merged, same rows as unsharded"
