@@ -6,7 +6,8 @@
 #     folder (own munge key and socket, own ports: a SLURM installation already on the machine
 #     is not touched), and waits until the node is idle;
 #  3. submits experiments/slurm_sweep.sbatch as a job array of SHARDS tasks and its merge job
-#     (afterok dependency), exactly as the README tells users to, and waits for both;
+#     (afterok dependency), exactly as the README tells users to, and waits for both
+#     (bounded by SLURM_TEST_TIMEOUT);
 #  4. `swarmbench compare`s the merged folder with the reference: every non-timing column of
 #     summary.parquet and steps.parquet must be identical;
 #  5. stops the daemons and removes the folder, also on failure or interrupt (the folder is
@@ -165,16 +166,24 @@ export SWARMBENCH="$bin" SWARMBENCH_SHARDS="$tmp/shards" SWARMBENCH_OUT="$tmp/me
 array=$(sbatch --parsable --array=0-$(( shards - 1 )) --cpus-per-task=1 --output="$tmp/log/task-%A_%a.log" \
   "$sbatch_script" "$experiment") || fail "sbatch of the array refused"
 array="${array%%;*}"
-merge_rc=0
-timeout "$job_timeout" sbatch --parsable --wait --dependency="afterok:$array" --kill-on-invalid-dep=yes \
-  --cpus-per-task=1 --output="$tmp/log/merge-%j.log" "$sbatch_script" --merge "$array" >"$tmp/log/merge-sbatch.out" || merge_rc=$?
-[ "$merge_rc" -ne 124 ] || fail "the array and its merge job did not finish within $job_timeout s (SLURM_TEST_TIMEOUT)"
+merge=$(sbatch --parsable --dependency="afterok:$array" --kill-on-invalid-dep=yes \
+  --cpus-per-task=1 --output="$tmp/log/merge-%j.log" "$sbatch_script" --merge "$array") || fail "sbatch of the merge job refused"
+merge="${merge%%;*}"
+# Poll the merge job (the last to end: it waits for the array) every second: `sbatch --wait`
+# backs off to 10-second polls and would add up to 20 s.
+state() { scontrol -o show job "$merge" 2>/dev/null | grep -o 'JobState=[A-Z_]*' | head -n 1; }
+deadline=$(( $(date +%s) + job_timeout ))
+while [[ "$(state)" =~ ^JobState=(PENDING|CONFIGURING|RUNNING|COMPLETING|SUSPENDED)$ ]]; do
+  [ "$(date +%s)" -lt "$deadline" ] || fail "the array and its merge job did not finish within $job_timeout s (SLURM_TEST_TIMEOUT)"
+  sleep 1
+done
 
 # Every array task must have completed with exit code 0 (no accounting: ask slurmctld).
 states="$(scontrol -o show job "$array" | grep -o 'ArrayTaskId=[0-9]*\|JobState=[A-Z_]*\|ExitCode=[0-9:]*' | tr '\n' ' ')"
 tasks_ok="$(scontrol -o show job "$array" | grep -c 'JobState=COMPLETED .*ExitCode=0:0' || true)"
 [ "$tasks_ok" -eq "$shards" ] || fail "$tasks_ok of $shards array tasks completed with exit code 0: $states"
-[ "$merge_rc" -eq 0 ] || fail "the merge job failed (exit $merge_rc; log: $tmp/log/merge-*.log)"
+scontrol -o show job "$merge" | grep -q 'JobState=COMPLETED .*ExitCode=0:0' ||
+  fail "the merge job did not complete with exit code 0: $(state) (log: $tmp/log/merge-$merge.log)"
 made=( "$tmp/shards/$array/$name"/shard-*-of-"$shards" )
 [ "${#made[@]}" -eq "$shards" ] && [ -d "${made[0]}" ] || fail "expected $shards shard folders in $tmp/shards/$array/$name, found ${#made[@]}"
 
