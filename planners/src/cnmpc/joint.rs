@@ -64,7 +64,8 @@ pub struct JointWorkspace {
     hs: DMatrix<f64>,
     p: Vec<Vec3>,
     v: Vec<Vec3>,
-    /// Gradient and curvature model in x of the last evaluation that asked for them.
+    /// Gradient and curvature (model or exact Hessian) in x of the last evaluation that asked
+    /// for them.
     pub grad: DVector<f64>,
     pub hess: DMatrix<f64>,
 }
@@ -94,7 +95,11 @@ impl JointWorkspace {
     }
 }
 
-/// The joint objective at x; with `need` ≥ Gradient also `ws.grad`, with Hessian `ws.hess`.
+/// The joint objective at x; with `need` ≥ Gradient also `ws.grad`, with Hessian `ws.hess`
+/// (the curvature model; with [`Need::ExactHessian`] the exact Hessian: the terms' exact stage
+/// Hessians, placed by [`Placement`] — a pair term is a function of p_i − p_j, so its
+/// curvature in (p_i, p_j) is exactly [H, −H; −H, H] — and mapped through the linear
+/// prediction).
 pub fn evaluate(jp: &Joint, x: &[f64], need: Need, ws: &mut JointWorkspace) -> f64 {
     debug_assert!(ws.fits(jp));
     let n = jp.n_uavs();

@@ -9,7 +9,9 @@ use crate::trajectory::Trajectory;
 use nalgebra::DMatrix;
 
 /// The joint NLP: σ of every UAV in the acceleration box, ω in [ω_min, ω_max] and searched in
-/// ln ω by the native backend (Ipopt would see ω itself).
+/// ln ω by the native backend (Ipopt sees ω itself). `eval` passes `need` through, so Ipopt's
+/// [`Need::ExactHessian`] gets the exact joint Hessian, 3M·n + 1 variables (19 on the paper
+/// scenario), dense: ω couples every variable and the collision terms every pair of UAVs.
 pub struct JointNlp<'a> {
     pub jp: &'a Joint,
     pub ws: &'a mut JointWorkspace,

@@ -5,7 +5,11 @@
 //! ([`StageVars`]) and adds its value, gradient and a curvature model into a [`StageModel`]:
 //! the gradient is exact; the curvature is exact where the term is quadratic and a
 //! Gauss-Newton (positive semi-definite) model elsewhere, which is what the projected Newton
-//! solver needs. Tests compare every gradient with central finite differences.
+//! solver needs. With [`Need::ExactHessian`] each term gives its exact Hessian instead (the
+//! Gauss-Newton model plus the second-order parts it drops), for a solver that handles
+//! indefinite curvature itself (Ipopt's inertia correction). Tests compare every gradient with
+//! central finite differences of the value, and every exact Hessian with central differences
+//! of the gradient ([`fd`]).
 
 pub mod collision;
 pub mod control;
@@ -18,7 +22,10 @@ pub mod target;
 pub mod velocity;
 
 use crate::geometry::Vec3;
-use nalgebra::{SMatrix, SVector};
+use nalgebra::{Matrix3, SMatrix, SVector};
+
+/// A 3×3 block of a stage Hessian.
+pub type Mat3 = Matrix3<f64>;
 
 /// Offsets of p, v, a and ω in the 10-vector of one stage.
 pub const P: usize = 0;
@@ -37,13 +44,19 @@ pub struct StageVars {
     pub omega: f64,
 }
 
-/// What an evaluation must produce: the value alone, also the gradient, or also the
-/// curvature model.
+/// What an evaluation must produce: the value alone, also the gradient, also the curvature
+/// model, or also the exact Hessian. Ordered: every `need >= Need::Hessian` branch fills the
+/// curvature buffers for both curvature variants, so code that only maps a stage's curvature
+/// to other variables (the objectives, the log-scaling wrapper) carries the exact Hessian
+/// unchanged.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord)]
 pub enum Need {
     Value,
     Gradient,
+    /// The curvature model: exact for quadratic terms, Gauss-Newton (PSD) otherwise.
     Hessian,
+    /// The exact Hessian of every term (may be indefinite).
+    ExactHessian,
 }
 
 /// Value, gradient and curvature model of a sum of terms at one stage.
@@ -98,6 +111,20 @@ impl StageModel {
         }
     }
 
+    /// Adds `c·b` to the (r, s) 3×3 block and `c·bᵀ` to the (s, r) block (once if r = s, so
+    /// `b` must then be symmetric).
+    #[inline]
+    pub fn add_block3(&mut self, r: usize, s: usize, b: &Mat3, c: f64) {
+        for i in 0..3 {
+            for j in 0..3 {
+                self.hess[(r + i, s + j)] += c * b[(i, j)];
+                if r != s {
+                    self.hess[(s + j, r + i)] += c * b[(i, j)];
+                }
+            }
+        }
+    }
+
     /// Adds the cross curvature `c·u` between the block at `at` and ω, symmetrically.
     #[inline]
     pub fn add_cross_omega3(&mut self, at: usize, u: &Vec3, c: f64) {
@@ -110,7 +137,8 @@ impl StageModel {
 
 #[cfg(test)]
 pub(crate) mod fd {
-    //! Central finite differences over a stage's 10 variables, for the gradient tests.
+    //! Central finite differences over a stage's 10 variables, for the gradient and Hessian
+    //! tests.
     use super::*;
 
     pub fn perturb(z: &StageVars, k: usize, e: f64) -> StageVars {
@@ -141,5 +169,40 @@ pub(crate) mod fd {
             let err = (fd - m.grad[k]).abs() / s;
             assert!(err <= tol, "component {k}: analytic {} vs finite difference {fd} (rel err {err:.2e})", m.grad[k]);
         }
+    }
+
+    /// The largest error of `term`'s curvature for `need` (the exact Hessian, or the model)
+    /// against central differences of its exact gradient, relative to the largest entry. The
+    /// comparison is in the variables (p, v, a, ω/ω₀), i.e. the ω row and column are scaled by
+    /// ω₀, so that the stiff ω entries (ω^(−α−2)) do not swamp the others.
+    pub fn hessian_error(term: impl Fn(&StageVars, Need, &mut StageModel), z: &StageVars, need: Need) -> f64 {
+        let mut m = StageModel::default();
+        term(z, need, &mut m);
+        let sc = |k: usize| if k == W { z.omega } else { 1.0 };
+        let mut fd = SMatrix::<f64, NZ, NZ>::zeros();
+        for k in 0..NZ {
+            let e = 1e-6 * sc(k);
+            let mut plus = StageModel::default();
+            let mut minus = StageModel::default();
+            term(&perturb(z, k, e), Need::Gradient, &mut plus);
+            term(&perturb(z, k, -e), Need::Gradient, &mut minus);
+            for r in 0..NZ {
+                fd[(r, k)] = (plus.grad[r] - minus.grad[r]) / (2.0 * e) * sc(r) * sc(k);
+            }
+        }
+        let an = SMatrix::<f64, NZ, NZ>::from_fn(|r, k| m.hess[(r, k)] * sc(r) * sc(k));
+        let scale = an.amax().max(fd.amax()).max(1e-12);
+        (an - fd).amax() / scale
+    }
+
+    /// Asserts that `term`'s exact Hessian matches central differences of its gradient (see
+    /// [`hessian_error`]) to `tol`, and that it is symmetric.
+    pub fn check_hessian(term: impl Fn(&StageVars, Need, &mut StageModel), z: &StageVars, tol: f64) {
+        let mut m = StageModel::default();
+        term(z, Need::ExactHessian, &mut m);
+        let asym = (m.hess - m.hess.transpose()).amax();
+        assert!(asym <= 1e-12 * m.hess.amax().max(1e-300), "exact Hessian not symmetric (by {asym:.2e})");
+        let err = hessian_error(&term, z, Need::ExactHessian);
+        assert!(err <= tol, "exact Hessian vs finite differences of the gradient: rel err {err:.2e}");
     }
 }

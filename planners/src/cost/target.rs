@@ -9,7 +9,8 @@ pub fn target_error_sq(p: &Vec3, v: &Vec3, p_tgt: &Vec3, v_tgt: &Vec3) -> f64 {
     (p - p_tgt).norm_squared() + (v - v_tgt).norm_squared()
 }
 
-/// Adds β1·‖η_e‖² (exactly quadratic: the curvature is exact).
+/// Adds β1·‖η_e‖² (exactly quadratic: the curvature model is the exact Hessian, for
+/// [`Need::ExactHessian`] too).
 #[inline]
 pub fn add(beta1: f64, p_tgt: &Vec3, v_tgt: &Vec3, z: &StageVars, need: Need, m: &mut StageModel) {
     let ep = z.p - p_tgt;
@@ -36,5 +37,14 @@ mod tests {
         let vt = Vec3::new(0.1, 0.0, -0.2);
         let z = StageVars { p: Vec3::new(1.0, 2.0, 0.5), v: Vec3::new(-0.3, 0.2, 0.1), a: Vec3::zeros(), omega: 0.3 };
         fd::check(|z, n, m| add(0.3, &pt, &vt, z, n, m), &z, 1e-6);
+    }
+
+    #[test]
+    fn curvature_is_the_exact_hessian() {
+        let pt = Vec3::new(0.3, -1.0, 1.2);
+        let vt = Vec3::new(0.1, 0.0, -0.2);
+        let z = StageVars { p: Vec3::new(1.0, 2.0, 0.5), v: Vec3::new(-0.3, 0.2, 0.1), a: Vec3::zeros(), omega: 0.3 };
+        fd::check_hessian(|z, n, m| add(0.3, &pt, &vt, z, n, m), &z, 1e-6);
+        assert!(fd::hessian_error(|z, n, m| add(0.3, &pt, &vt, z, n, m), &z, Need::Hessian) <= 1e-6);
     }
 }
