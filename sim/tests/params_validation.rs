@@ -12,9 +12,10 @@ fn bad_tables(kind: &str) -> Vec<(toml::Table, &'static str)> {
     let backup = || (toml::toml! { backup = { k_p = -1.0 } }, "backup.k_p");
     let native = || (toml::toml! { solver = { max_iterations = 0 } }, "solver.max_iterations");
     let ipopt = || (toml::toml! { ipopt = { max_iter = 0 } }, "ipopt.max_iter");
+    let hessian = || (toml::toml! { ipopt = { hessian = "bfgs" } }, "ipopt.hessian");
     let unknown = || (toml::toml! { no_such_parameter = 1 }, "no_such_parameter");
     match kind {
-        "dnmpc" | "cnmpc" => vec![backup(), native(), ipopt(), unknown()],
+        "dnmpc" | "cnmpc" => vec![backup(), native(), ipopt(), hessian(), unknown()],
         "luis_nlp" => vec![backup(), (toml::toml! { max_iter = 0 }, "max_iter"), (toml::toml! { tol = -1.0 }, "tol"), unknown()],
         "luis_qp" => vec![backup(), (toml::toml! { steps = 0 }, "steps"), (toml::toml! { step_s = -0.2 }, "step_s"), unknown()],
         "apf" => vec![(toml::toml! { k_p = -1.0 }, "k_p"), (toml::toml! { obstacle_influence_m = 0.0 }, "obstacle_influence_m"), unknown()],

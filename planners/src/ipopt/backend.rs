@@ -4,14 +4,24 @@
 //! gradient — and works in the natural variables (ω itself; [`BoxProblem::log_scaled`] is
 //! ignored), so a difference between the backends is a difference of the solvers.
 //!
-//! Hessian: L-BFGS (`hessian_approximation limited-memory`). Why: `BoxProblem` supplies a
-//! Gauss-Newton *curvature model* (exact only where the objective is quadratic), not the
-//! exact Hessian that Ipopt's `exact` mode assumes; handing the model over as if exact would
-//! make Ipopt's inertia correction and convergence theory act on a different function.
+//! Hessian ([`IpoptSettings::hessian`]): by default the exact one, from `eval` with
+//! [`Need::ExactHessian`] (the cost terms' exact second derivatives, mapped through the linear
+//! prediction, so the objective's Hessian is exact too), handed over as the dense lower
+//! triangle — the problems have 3M + 1 (DNMPC) or 3M·n + 1 (CNMPC) variables and every pair
+//! of them can be coupled (ω with everything, the UAVs through the collision terms). Not the
+//! native solver's Gauss-Newton model ([`Need::Hessian`]): Ipopt's inertia correction and
+//! convergence theory assume the true Hessian. `limited_memory` selects L-BFGS instead.
+//!
+//! Objective scaling off by default (`nlp_scaling_method none`), so that the stopping rules of
+//! [`IpoptSettings`] are in the objective's own units, like the native solver's. Ipopt's
+//! default, gradient-based scaling divides f by max|∇f(x₀)|/100 at the start point, which is
+//! 3e8/100 from the cold start (∂(δω^β)/∂ω at ω = 1) and orders of magnitude less from a warm
+//! start: `tol` 1e-8 then meant anything from 1e-8 to 3e-2 on the gradient, depending on the
+//! start, and Ipopt stopped with ω 30 times the native optimum on the first paper instance.
 
-use super::options::{HessianMode, Options};
+use super::options::{HessianMode, OptionValue, Options};
 use super::problem::{solve, Multipliers, Nlp};
-pub use super::settings::IpoptSettings;
+pub use super::settings::{IpoptSettings, ObjectiveScaling};
 use super::status::Status;
 use crate::cost::Need;
 use crate::solver::{Backend, BoxProblem, Outcome, Report};
@@ -28,14 +38,51 @@ impl Ipopt {
     pub fn new(settings: IpoptSettings) -> Self {
         Self { settings, last: None }
     }
+
+    /// The options of one solve.
+    fn options(&self) -> Options {
+        let s = &self.settings;
+        let num = |k: &str, v: f64| (k.to_string(), OptionValue::Num(v));
+        let extra = vec![
+            (
+                "nlp_scaling_method".to_string(),
+                OptionValue::Str(
+                    match s.objective_scaling {
+                        ObjectiveScaling::None => "none",
+                        ObjectiveScaling::GradientBased => "gradient-based",
+                    }
+                    .to_string(),
+                ),
+            ),
+            num("acceptable_tol", s.acceptable_tol),
+            ("acceptable_iter".to_string(), OptionValue::Int(s.acceptable_iter)),
+            num("acceptable_obj_change_tol", s.acceptable_obj_change_tol),
+        ];
+        Options { tol: s.tol, max_iter: s.max_iter, hessian: s.hessian, extra }
+    }
 }
 
 /// A `BoxProblem` seen as an [`Nlp`] without constraints.
 struct BoxNlp<'a> {
     prob: &'a mut dyn BoxProblem,
-    /// Unused curvature buffer: `eval` is only asked for values and gradients.
+    exact: bool,
+    /// The exact Hessian at `hess_at` (empty: none yet). Ipopt asks for the Hessian at the
+    /// point where it just asked for the gradient, so in exact mode the gradient call
+    /// evaluates both and the Hessian call reuses them.
     hess: DMatrix<f64>,
+    hess_at: Vec<f64>,
     grad: Vec<f64>,
+}
+
+impl BoxNlp<'_> {
+    /// Fills `hess` (and `grad`) at x with the exact Hessian, unless they already hold it.
+    fn exact_at(&mut self, x: &[f64]) {
+        if self.hess_at.as_slice() != x {
+            self.prob.eval(x, Need::ExactHessian, &mut self.grad, &mut self.hess);
+            self.hess_at.clear();
+            self.hess_at.extend_from_slice(x);
+        }
+    }
 }
 
 impl Nlp for BoxNlp<'_> {
@@ -50,8 +97,32 @@ impl Nlp for BoxNlp<'_> {
         f.is_finite().then_some(f)
     }
     fn gradient(&mut self, x: &[f64], grad: &mut [f64]) -> bool {
-        self.prob.eval(x, Need::Gradient, grad, &mut self.hess);
+        if self.exact {
+            self.exact_at(x);
+            grad.copy_from_slice(&self.grad);
+        } else {
+            self.prob.eval(x, Need::Gradient, grad, &mut self.hess);
+        }
         grad.iter().all(|g| g.is_finite())
+    }
+    fn hessian_structure(&self) -> Option<Vec<(usize, usize)>> {
+        let n = self.prob.dim();
+        self.exact.then(|| (0..n).flat_map(|r| (0..=r).map(move |c| (r, c))).collect())
+    }
+    fn hessian_values(&mut self, x: &[f64], obj_factor: f64, _lambda: &[f64], values: &mut [f64]) -> bool {
+        if !self.exact {
+            return false;
+        }
+        self.exact_at(x);
+        let n = self.prob.dim();
+        let mut k = 0;
+        for r in 0..n {
+            for c in 0..=r {
+                values[k] = obj_factor * self.hess[(r, c)];
+                k += 1;
+            }
+        }
+        values.iter().all(|v| v.is_finite())
     }
 }
 
@@ -74,9 +145,10 @@ impl Backend for Ipopt {
 
     fn solve(&mut self, prob: &mut dyn BoxProblem, x: &mut [f64]) -> Report {
         let n = prob.dim();
-        let mut nlp = BoxNlp { prob, hess: DMatrix::zeros(0, 0), grad: vec![0.0; n] };
-        let opts =
-            Options { tol: self.settings.tol, max_iter: self.settings.max_iter, hessian: HessianMode::LimitedMemory, extra: Vec::new() };
+        let exact = self.settings.hessian == HessianMode::Exact;
+        let hess = if exact { DMatrix::zeros(n, n) } else { DMatrix::zeros(0, 0) };
+        let mut nlp = BoxNlp { prob, exact, hess, hess_at: Vec::with_capacity(n), grad: vec![0.0; n] };
+        let opts = self.options();
         let warm = if self.settings.warm_start { self.last.as_ref().filter(|w| w.x_l.len() == n) } else { None };
         let start = x.to_vec();
         let sol = solve(&mut nlp, x, warm, &opts);

@@ -24,9 +24,9 @@ pub mod status;
 #[cfg(feature = "ipopt")]
 pub use backend::Ipopt;
 #[cfg(feature = "ipopt")]
-pub use options::{HessianMode, OptionValue, Options};
+pub use options::{OptionValue, Options};
 #[cfg(feature = "ipopt")]
 pub use problem::{solve, Multipliers, Nlp, Solution, INF};
-pub use settings::IpoptSettings;
+pub use settings::{HessianMode, IpoptSettings, ObjectiveScaling};
 #[cfg(feature = "ipopt")]
 pub use status::Status;

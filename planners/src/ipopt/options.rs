@@ -6,23 +6,12 @@
 //! otherwise read on every solve and let override the options set in code — cannot change a
 //! run (test `ipopt_isolation`).
 
-use serde::{Deserialize, Serialize};
+pub use super::settings::HessianMode;
 
 /// The empty name: Ipopt 3.11 then opens no option file at all. Why not a path that cannot
 /// exist: for any name other than "" and "ipopt.opt", `IpoptApplication::Initialize` prints
 /// `Using option file "…"` to stdout before `print_level` takes effect (measured).
 pub const NO_OPTION_FILE: &str = "";
-
-/// How Ipopt obtains the Hessian of the Lagrangian.
-#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize, Deserialize)]
-#[serde(rename_all = "kebab-case")]
-pub enum HessianMode {
-    /// The problem's own (`hessian_approximation exact`).
-    #[default]
-    Exact,
-    /// L-BFGS (`hessian_approximation limited-memory`); the problem's Hessian is not used.
-    LimitedMemory,
-}
 
 /// A raw option value, for [`Options::extra`].
 #[derive(Debug, Clone, PartialEq)]
