@@ -7,7 +7,8 @@
 //! seam through which the closed-loop runner drives any planner ([`planner`], with the one
 //! timing boundary of [`timing`]), and the planners themselves ([`dnmpc`], [`hybrid_astar`],
 //! …). The list of planners, the closed loop and everything that does I/O live in the `sim`
-//! crate; Ipopt is linked only with the `ipopt` cargo feature (default on).
+//! crate; Ipopt is linked only with the `ipopt` cargo feature, OpEn (`optimization_engine`)
+//! only with the `open` feature (both default on).
 //!
 //! Sign conventions follow `../shared/paper/ERRATA.md`; each reconstructed formula is a named
 //! function in [`cost`] whose doc comment quotes the reading it implements.
@@ -30,6 +31,7 @@ pub mod luis_qp;
 pub mod neighbours;
 pub mod nlp;
 pub mod obstacle;
+pub mod open_panoc;
 pub mod plan;
 pub mod planner;
 pub mod scenario;

@@ -19,6 +19,7 @@ use crate::backend_choice::BackendKind;
 use crate::error::FieldError;
 use crate::ipopt::IpoptSettings;
 use crate::nlp::{shift_segments, solve_instance, Instance, NeighbourPrediction, NlpParams, Workspace};
+use crate::open_panoc::OpenSettings;
 use crate::planner::{BuildContext, Complexity, Observation, Plan, Planner, PlannerKind, PlannerParams, SolveStatus, UavPlan, UavState};
 use crate::scenario::{FormationOffsets, Scenario};
 use crate::solver::{Backend, Outcome, Settings};
@@ -31,7 +32,7 @@ pub struct DnmpcKind;
 impl PlannerKind for DnmpcKind {
     const NAME: &'static str = "dnmpc";
     const SUMMARY: &'static str =
-        "distributed NMPC of Cui, Zeng & Li (2026): 3M+1 variables, exact penalties, native projected Newton or Ipopt";
+        "distributed NMPC of Cui, Zeng & Li (2026): 3M+1 variables, exact penalties, native projected Newton, Ipopt or OpEn PANOC";
     type Params = DnmpcParams;
     fn build(s: &Scenario, params: DnmpcParams, _ctx: &BuildContext) -> Result<Box<dyn Planner>, FieldError> {
         Ok(Box::new(Dnmpc::new(s, params)?))
@@ -54,12 +55,15 @@ pub enum UpdateOrder {
 #[serde(deny_unknown_fields, default)]
 pub struct DnmpcParams {
     pub update: UpdateOrder,
-    /// `"native"` (default) or `"ipopt"`.
+    /// `"native"` (default), `"ipopt"` or `"open"` (OpEn's PANOC).
     pub backend: BackendKind,
     /// Settings of the native backend.
     pub solver: Settings,
     /// Settings of the Ipopt backend.
     pub ipopt: IpoptSettings,
+    /// Settings of the OpEn PANOC backend (`open = { tolerance, max_iterations, lbfgs_memory,
+    /// log_scaled }`).
+    pub open: OpenSettings,
     /// Gains of the APF law applied when a UAV's solve fails at a step (Remark 4).
     pub backup: ApfParams,
     /// Threads for Jacobi updates: 0 = the machine's available parallelism, 1 = sequential.
@@ -76,6 +80,7 @@ impl PlannerParams for DnmpcParams {
         self.backend.check_available()?;
         self.solver.validate_at("solver.")?;
         self.ipopt.validate_at("ipopt.")?;
+        self.open.validate_at("open.")?;
         self.backup.validate_at("backup.")
     }
 }
@@ -83,7 +88,7 @@ impl PlannerParams for DnmpcParams {
 impl DnmpcParams {
     /// A fresh backend of the selected kind for NLPs of `dim` variables.
     fn backend(&self, dim: usize) -> Result<Box<dyn Backend>, FieldError> {
-        self.backend.build(dim, self.solver, self.ipopt)
+        self.backend.build_with(dim, self.solver, self.ipopt, self.open)
     }
 }
 
@@ -282,5 +287,24 @@ mod tests {
         assert_eq!(p.backend(7).unwrap().name(), "native");
         let e = parse_params::<DnmpcParams>(&toml::toml! { backend = "cplex" }).unwrap_err();
         assert_eq!(e.field, "backend");
+    }
+
+    #[test]
+    fn open_backend_is_selected_with_its_settings() {
+        let p: DnmpcParams = parse_params(&toml::toml! { backend = "open"
+        open = { tolerance = 1e-6, lbfgs_memory = 5 } })
+        .unwrap();
+        assert_eq!(p.backend, BackendKind::Open);
+        assert_eq!(p.open, OpenSettings { tolerance: 1e-6, lbfgs_memory: 5, ..OpenSettings::default() });
+        #[cfg(feature = "open")]
+        assert_eq!(p.backend(7).unwrap().name(), "open");
+        #[cfg(not(feature = "open"))]
+        {
+            let e = p.validate().unwrap_err();
+            assert_eq!(e.field, "backend");
+            assert!(e.reason.contains("`open` cargo feature"), "{e}");
+        }
+        let p: DnmpcParams = parse_params(&toml::toml! { open = { lbfgs_memory = 0 } }).unwrap();
+        assert_eq!(p.validate().unwrap_err().field, "open.lbfgs_memory");
     }
 }
