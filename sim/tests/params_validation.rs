@@ -13,8 +13,24 @@ fn bad_tables(kind: &str) -> Vec<(toml::Table, &'static str)> {
     let native = || (toml::toml! { solver = { max_iterations = 0 } }, "solver.max_iterations");
     let ipopt = || (toml::toml! { ipopt = { max_iter = 0 } }, "ipopt.max_iter");
     let unknown = || (toml::toml! { no_such_parameter = 1 }, "no_such_parameter");
+    // The OpEn PANOC backend's settings (dnmpc only; cnmpc uses OpEn's defaults).
+    let open = || {
+        let mut v = vec![
+            (toml::toml! { open = { tolerance = 0.0 } }, "open.tolerance"),
+            (toml::toml! { open = { tolerance = -1e-5 } }, "open.tolerance"),
+            (toml::toml! { open = { max_iterations = 0 } }, "open.max_iterations"),
+            (toml::toml! { open = { lbfgs_memory = 0 } }, "open.lbfgs_memory"),
+            (toml::toml! { open = { lbfgs_memory = 1000 } }, "open.lbfgs_memory"),
+            (toml::toml! { open = { memory = 10 } }, "open.memory"),
+        ];
+        if cfg!(not(feature = "open")) {
+            v.push((toml::toml! { backend = "open" }, "backend"));
+        }
+        v
+    };
     match kind {
-        "dnmpc" | "cnmpc" => vec![backup(), native(), ipopt(), unknown()],
+        "dnmpc" => [vec![backup(), native(), ipopt(), unknown()], open()].concat(),
+        "cnmpc" => vec![backup(), native(), ipopt(), unknown()],
         "luis_nlp" => vec![backup(), (toml::toml! { max_iter = 0 }, "max_iter"), (toml::toml! { tol = -1.0 }, "tol"), unknown()],
         "luis_qp" => vec![backup(), (toml::toml! { steps = 0 }, "steps"), (toml::toml! { step_s = -0.2 }, "step_s"), unknown()],
         "apf" => vec![(toml::toml! { k_p = -1.0 }, "k_p"), (toml::toml! { obstacle_influence_m = 0.0 }, "obstacle_influence_m"), unknown()],
