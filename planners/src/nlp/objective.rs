@@ -147,20 +147,26 @@ pub fn evaluate(inst: &Instance, x: &[f64], need: Need, ws: &mut Workspace) -> f
 }
 
 /// Maps one stage's derivatives in (p, v, a, ω) to x through the sensitivities, scaled by h.
+///
+/// σ_l enters the stage as c_l = (S_p, S_v, [l = k]) times the identity on each axis, so the
+/// curvature block of (σ_l1, σ_l2) is Σ_{u,w} c_l1[u]·c_l2[w]·H_uw over the 3 × 3 stage blocks
+/// H_uw (u, w ∈ {p, v, a}). Most stage blocks are diagonal (the quadratic terms, the velocity
+/// penalty: one scalar per axis), only some are full (the outer products n·nᵀ of the
+/// obstacle and collision terms, and whatever an exact Hessian adds). So each block's
+/// diagonal is mapped per axis, and its off-diagonal part only where the block has one:
+/// valid for any symmetric 10 × 10 stage matrix, and ~3 instead of 9 products per block pair
+/// in the common case.
 #[inline]
 fn map_stage(ws: &mut Workspace, st: &StageModel, q: usize, k: usize, need: Need) {
     let (m, h) = (ws.segments, ws.h);
     let iw = 3 * m;
     let sens = &ws.sens;
-    let coef = |l: usize| -> [f64; 3] { sens.coef(q, l) };
     let offs = [P, V, A];
+    let coef = |l: usize| -> [f64; 3] { sens.coef(q, l) };
     for l in 0..=k {
-        let c = coef(l);
+        let cl = coef(l);
         for ax in 0..3 {
-            let mut g = 0.0;
-            for u in 0..3 {
-                g += c[u] * st.grad[offs[u] + ax];
-            }
+            let g = cl[0] * st.grad[P + ax] + cl[1] * st.grad[V + ax] + cl[2] * st.grad[A + ax];
             ws.grad[3 * l + ax] += h * g;
         }
     }
@@ -169,34 +175,57 @@ fn map_stage(ws: &mut Workspace, st: &StageModel, q: usize, k: usize, need: Need
         return;
     }
     let hz = &st.hess;
+    // Which 3 × 3 stage blocks have off-diagonal entries.
+    let mut full = [[false; 3]; 3];
+    for (u, fu) in full.iter_mut().enumerate() {
+        for (w, fuw) in fu.iter_mut().enumerate() {
+            let (r0, c0) = (offs[u], offs[w]);
+            *fuw = (0..3).any(|a| (0..3).any(|b| a != b && hz[(r0 + a, c0 + b)] != 0.0));
+        }
+    }
     for l1 in 0..=k {
         let c1 = coef(l1);
         for l2 in 0..=l1 {
             let c2 = coef(l2);
-            for ax in 0..3 {
-                for bx in 0..3 {
-                    let mut s = 0.0;
-                    for u in 0..3 {
-                        if c1[u] == 0.0 {
-                            continue;
+            let mut blk = [[0.0; 3]; 3];
+            for u in 0..3 {
+                if c1[u] == 0.0 {
+                    continue;
+                }
+                for w in 0..3 {
+                    let cw = c1[u] * c2[w];
+                    if cw == 0.0 {
+                        continue;
+                    }
+                    let (r0, c0) = (offs[u], offs[w]);
+                    if full[u][w] {
+                        for (a, row) in blk.iter_mut().enumerate() {
+                            for (b, e) in row.iter_mut().enumerate() {
+                                *e += cw * hz[(r0 + a, c0 + b)];
+                            }
                         }
-                        for w in 0..3 {
-                            s += c1[u] * c2[w] * hz[(offs[u] + ax, offs[w] + bx)];
+                    } else {
+                        for (a, row) in blk.iter_mut().enumerate() {
+                            row[a] += cw * hz[(r0 + a, c0 + a)];
                         }
                     }
-                    let (r, c) = (3 * l1 + ax, 3 * l2 + bx);
-                    ws.hess[(r, c)] += h * s;
+                }
+            }
+            for (a, row) in blk.iter().enumerate() {
+                for (b, e) in row.iter().enumerate() {
+                    if *e == 0.0 {
+                        continue;
+                    }
+                    let (r, cc) = (3 * l1 + a, 3 * l2 + b);
+                    ws.hess[(r, cc)] += h * e;
                     if l1 != l2 {
-                        ws.hess[(c, r)] += h * s;
+                        ws.hess[(cc, r)] += h * e;
                     }
                 }
             }
         }
         for ax in 0..3 {
-            let mut s = 0.0;
-            for u in 0..3 {
-                s += c1[u] * hz[(offs[u] + ax, W)];
-            }
+            let s = c1[0] * hz[(P + ax, W)] + c1[1] * hz[(V + ax, W)] + c1[2] * hz[(A + ax, W)];
             ws.hess[(3 * l1 + ax, iw)] += h * s;
             ws.hess[(iw, 3 * l1 + ax)] += h * s;
         }
@@ -321,6 +350,52 @@ mod tests {
             for r in 0..x.len() {
                 let fd = (gp[r] - gm[r]) / (2.0 * e);
                 assert!((fd - h[(r, k)]).abs() <= 1e-6 * h.amax(), "H[{r},{k}] = {} vs fd {fd}", h[(r, k)]);
+            }
+        }
+    }
+    /// `map_stage` against the dense product h·JᵀHJ (J the stage variables' Jacobian in x)
+    /// for random symmetric stage matrices, full and with per-axis diagonal blocks.
+    #[test]
+    fn map_stage_is_the_chain_rule_for_any_symmetric_stage_hessian() {
+        use crate::cost::NZ;
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(11);
+        for segments in [1, 2, 3] {
+            for diagonal_blocks in [false, true] {
+                let (stages, h) = (7, 0.1);
+                let mut ws = Workspace::new(stages, segments, h);
+                let n = ws.dim();
+                for q in 0..stages {
+                    let k = ws.sens.segment(q);
+                    let mut st = StageModel::default();
+                    for r in 0..NZ {
+                        st.grad[r] = rng.random_range(-1.0..1.0);
+                        for c in 0..=r {
+                            let same_axis = r == W || c == W || r % 3 == c % 3;
+                            let v = if diagonal_blocks && !same_axis { 0.0 } else { rng.random_range(-1.0..1.0) };
+                            st.hess[(r, c)] = v;
+                            st.hess[(c, r)] = v;
+                        }
+                    }
+                    ws.grad.fill(0.0);
+                    ws.hess.fill(0.0);
+                    map_stage(&mut ws, &st, q, k, Need::Hessian);
+                    let mut j = DMatrix::<f64>::zeros(NZ, n);
+                    for l in 0..=k {
+                        let c = ws.sens.coef(q, l);
+                        for ax in 0..3 {
+                            for (u, off) in [P, V, A].into_iter().enumerate() {
+                                j[(off + ax, 3 * l + ax)] = c[u];
+                            }
+                        }
+                    }
+                    j[(W, n - 1)] = 1.0;
+                    let hz = DMatrix::from_fn(NZ, NZ, |r, c| st.hess[(r, c)]);
+                    let gz = DVector::from_fn(NZ, |r, _| st.grad[r]);
+                    let want_h = (j.transpose() * hz * &j) * h;
+                    let want_g = (j.transpose() * gz) * h;
+                    assert!((&ws.hess - &want_h).amax() <= 1e-12, "M={segments} q={q}: {} vs {want_h}", ws.hess);
+                    assert!((&ws.grad - &want_g).amax() <= 1e-12, "M={segments} q={q}");
+                }
             }
         }
     }
