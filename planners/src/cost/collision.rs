@@ -1,7 +1,6 @@
 //! Inter-UAV collision penalty J_col (eq. 20–21, ERRATA formula 2):
 //! E(g_ij, ω) with g_ij = ξ_pr − ‖p_i − p_j‖ (3-D distance) for one neighbour j.
 
-use super::relaxed::relaxed;
 use super::{Need, StageModel, StageVars, P, W};
 use crate::geometry::Vec3;
 use crate::scenario::Penalty;
@@ -15,7 +14,7 @@ use crate::scenario::Penalty;
 pub fn add(xi_pr: f64, p_j: &Vec3, pen: &Penalty, z: &StageVars, need: Need, m: &mut StageModel) {
     let rel = z.p - p_j;
     let dist = rel.norm();
-    let e = relaxed(xi_pr - dist, z.omega, pen);
+    let e = m.relaxed(xi_pr - dist, z.omega, pen);
     if e.value == 0.0 {
         return;
     }

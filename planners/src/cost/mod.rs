@@ -65,11 +65,14 @@ pub struct StageModel {
     pub value: f64,
     pub grad: SVector<f64, NZ>,
     pub hess: SMatrix<f64, NZ, NZ>,
+    /// ω's powers for the relaxed terms, kept across [`StageModel::clear`] so that the stages
+    /// of one evaluation, which share ω, compute them once (see [`relaxed::OmegaPowers`]).
+    pub omega_powers: relaxed::OmegaPowers,
 }
 
 impl Default for StageModel {
     fn default() -> Self {
-        Self { value: 0.0, grad: SVector::zeros(), hess: SMatrix::zeros() }
+        Self { value: 0.0, grad: SVector::zeros(), hess: SMatrix::zeros(), omega_powers: relaxed::OmegaPowers::NONE }
     }
 }
 
@@ -83,6 +86,16 @@ impl StageModel {
         if need >= Need::Hessian {
             self.hess.fill(0.0);
         }
+    }
+
+    /// The relaxed term E(g, ω) of [`relaxed::relaxed`], with ω's powers from
+    /// `omega_powers` (recomputed only if ω or the penalty changed).
+    #[inline]
+    pub fn relaxed(&mut self, g: f64, omega: f64, pen: &crate::scenario::Penalty) -> relaxed::Relaxed {
+        if g <= 0.0 {
+            return relaxed::Relaxed::default();
+        }
+        relaxed::relaxed_with(g, self.omega_powers.at(omega, pen))
     }
 
     /// Adds `c` times the gradient block `g` at offset `at`.

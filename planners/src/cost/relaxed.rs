@@ -19,6 +19,43 @@ pub struct Relaxed {
     pub dww: f64,
 }
 
+/// The powers of ω that E needs, ω^γ·W and ω^(−α), for one ω and penalty.
+///
+/// Why: every active relaxed term at every stage of one objective evaluation needs the same
+/// two powers of the one ω, and recomputing them per term made `powf` 12–17 % of a solve's
+/// instructions. [`crate::cost::StageModel::relaxed`] keeps the last ones and recomputes them
+/// only when ω or the penalty differs (the key is part of the value, so a stale copy is never
+/// used).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct OmegaPowers {
+    omega: f64,
+    alpha: f64,
+    gamma: f64,
+    w: f64,
+    /// ω^γ·W.
+    relax: f64,
+    /// ω^(−α).
+    weight: f64,
+}
+
+impl OmegaPowers {
+    /// Fits no ω (a NaN key): the first use computes.
+    pub const NONE: Self = Self { omega: f64::NAN, alpha: f64::NAN, gamma: f64::NAN, w: f64::NAN, relax: f64::NAN, weight: f64::NAN };
+
+    pub fn new(omega: f64, p: &Penalty) -> Self {
+        Self { omega, alpha: p.alpha, gamma: p.gamma, w: p.w, relax: p.w * omega.powf(p.gamma), weight: omega.powf(-p.alpha) }
+    }
+
+    /// These powers, recomputed first if they were made for another ω or penalty.
+    #[inline]
+    pub fn at(&mut self, omega: f64, p: &Penalty) -> &Self {
+        if !(self.omega == omega && self.alpha == p.alpha && self.gamma == p.gamma && self.w == p.w) {
+            *self = Self::new(omega, p);
+        }
+        self
+    }
+}
+
 /// Evaluates E(g, ω) with its derivatives; all zero where the relaxed constraint holds.
 #[inline]
 pub fn relaxed(g: f64, omega: f64, p: &Penalty) -> Relaxed {
@@ -27,13 +64,17 @@ pub fn relaxed(g: f64, omega: f64, p: &Penalty) -> Relaxed {
     if g <= 0.0 {
         return Relaxed::default();
     }
-    let (a, c, w) = (p.alpha, p.gamma, p.w);
-    let relax = w * omega.powf(c);
+    relaxed_with(g, &OmegaPowers::new(omega, p))
+}
+
+/// E(g, ω) with ω's powers given (ω is theirs); all zero where the relaxed constraint holds.
+#[inline]
+pub fn relaxed_with(g: f64, pw: &OmegaPowers) -> Relaxed {
+    let (omega, a, c, relax, wa) = (pw.omega, pw.alpha, pw.gamma, pw.relax, pw.weight);
     let r = g - relax;
     if r <= 0.0 {
         return Relaxed::default();
     }
-    let wa = omega.powf(-a); // ω^(−α)
     let wa1 = wa / omega; // ω^(−α−1)
     let wa2 = wa1 / omega; // ω^(−α−2)
     let cw_over = c * relax / omega; // γ·W·ω^(γ−1)
@@ -84,5 +125,17 @@ mod tests {
         // Within the relaxation margin ω^γ·W the term is still zero.
         assert_eq!(relaxed(0.29, 1.0, &p).value, 0.0);
         assert!(relaxed(0.31, 1.0, &p).value > 0.0);
+    }
+    #[test]
+    fn memoised_powers_follow_omega_and_the_penalty() {
+        let p = pen();
+        let q = Penalty { alpha: 2.0, gamma: 2.5, ..p };
+        let mut m = crate::cost::StageModel::default();
+        for (om, pn) in [(0.5, &p), (0.5, &p), (0.1, &p), (0.1, &q), (0.5, &p)] {
+            for g in [0.35, 0.6] {
+                assert_eq!(m.relaxed(g, om, pn), relaxed(g, om, pn), "g={g} ω={om}");
+            }
+        }
+        assert_eq!(m.relaxed(-0.2, 0.5, &p), Relaxed::default());
     }
 }

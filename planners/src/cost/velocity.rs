@@ -1,7 +1,6 @@
 //! Velocity penalty J_v (eq. 16, ERRATA formula 2): for each axis m,
 //! E(v_m − v_max,m, ω) + E(v_min,m − v_m, ω) with the relaxed term E of [`super::relaxed`].
 
-use super::relaxed::relaxed;
 use super::{Need, StageModel, StageVars, V, W};
 use crate::geometry::Vec3;
 use crate::scenario::Penalty;
@@ -12,7 +11,7 @@ use crate::scenario::Penalty;
 pub fn add(v_min: &Vec3, v_max: &Vec3, pen: &Penalty, z: &StageVars, need: Need, m: &mut StageModel) {
     for k in 0..3 {
         for (g, dg) in [(z.v[k] - v_max[k], 1.0), (v_min[k] - z.v[k], -1.0)] {
-            let e = relaxed(g, z.omega, pen);
+            let e = m.relaxed(g, z.omega, pen);
             if e.value == 0.0 {
                 continue;
             }
