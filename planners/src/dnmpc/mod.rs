@@ -105,6 +105,33 @@ pub struct Dnmpc {
     n_obstacles: usize,
     envelope: Envelope,
     last_instances: Vec<Instance>,
+    /// The neighbours every UAV planned against so far, for [`Planner::complexity`].
+    neighbours_seen: NeighbourTally,
+}
+
+/// Running count of the neighbours in the UAVs' NLPs: Σ over steps and UAVs of the UAVs the
+/// runner delivered (those in communication range; every other one without a radius), and
+/// the number of (step, UAV) samples.
+#[derive(Debug, Clone, Copy, Default)]
+struct NeighbourTally {
+    neighbours: u64,
+    samples: u64,
+}
+
+impl NeighbourTally {
+    fn add(&mut self, obs: &Observation<'_>) {
+        self.neighbours += obs.neighbours.iter().map(|nb| nb.len() as u64).sum::<u64>();
+        self.samples += obs.neighbours.len() as u64;
+    }
+
+    /// The mean neighbours per UAV and step; `all_others` before any step.
+    fn mean(&self, all_others: usize) -> f64 {
+        if self.samples == 0 {
+            all_others as f64
+        } else {
+            self.neighbours as f64 / self.samples as f64
+        }
+    }
 }
 
 impl Dnmpc {
@@ -130,6 +157,7 @@ impl Dnmpc {
             n_obstacles: s.obstacles.len(),
             envelope: Envelope::from_scenario(s),
             last_instances: Vec::new(),
+            neighbours_seen: NeighbourTally::default(),
         })
     }
 }
@@ -244,19 +272,25 @@ impl Planner for Dnmpc {
             }
         };
         self.last_instances = instances;
+        self.neighbours_seen.add(obs);
         plans
     }
 
+    /// Table 1's (4M + N_obs + N_nbr + c)³ with N_nbr the neighbours a UAV's NLP actually
+    /// carries: the UAVs in communication range, averaged over the UAVs and the steps planned
+    /// so far (so a fractional N_nbr with a radius; exactly n − 1 all-to-all, the paper's
+    /// set-up). Before the first step, n − 1. N_obs stays the scenario's obstacle count, as in
+    /// the paper's expression (culling only drops terms that are exactly zero).
     fn complexity(&self) -> Complexity {
         let m = self.nlp.horizon.segments;
-        let n_nbr = self.agents.len().saturating_sub(1);
+        let n_nbr = self.neighbours_seen.mean(self.agents.len().saturating_sub(1));
         // c: kinds of other state constraints — the velocity box.
         let c = 1;
         Complexity {
             decision_vars: 3 * m + 1,
             constraints: 0,
-            complexity: ((4 * m + self.n_obstacles + n_nbr + c) as f64).powi(3),
-            expression: "(4M + N_obs + N_nbr + c)^3, c = 1".into(),
+            complexity: ((4 * m + self.n_obstacles + c) as f64 + n_nbr).powi(3),
+            expression: "(4M + N_obs + N_nbr + c)^3, c = 1, N_nbr = mean neighbours in range per UAV and step".into(),
         }
     }
 
