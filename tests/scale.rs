@@ -90,3 +90,69 @@ fn a_radius_delivers_only_the_uavs_in_range() {
         assert!(r.neighbour_distances.iter().all(|d| *d <= 1.7));
     }
 }
+
+/// 40 generated UAVs (4 rows, spacing 0.8 m, 4 cylinders) with a communication radius, flown
+/// for `cap` seconds.
+fn radius_swarm(radius_m: f64, cap: f64) -> Scenario {
+    let spec = GenSpec {
+        uavs: 40,
+        formation: FormationKind::Grid,
+        obstacles: 4,
+        seed: 5,
+        spacing_m: 0.8,
+        rows: Some(4),
+        radius_m: Some(radius_m),
+        all_to_all: false,
+        time_cap_s: Some(cap),
+    };
+    Scenario::from_toml_str(Path::new("gen40r.toml"), &generate(&spec).unwrap()).unwrap()
+}
+
+/// The records of a run without their timing fields.
+fn untimed_records(s: &Scenario, params: toml::Table) -> (Vec<sim::records::StepRecord>, planners::Complexity) {
+    let mut p = sim::registry::planner("dnmpc", s, &params).unwrap();
+    let rec = run(s, p.as_mut(), "dnmpc", &RunOptions::default(), &mut Quiet).unwrap();
+    let recs = rec
+        .records
+        .iter()
+        .map(|r| sim::records::StepRecord { compute_time_s: 0.0, solver_time_s: 0.0, step_wall_time_s: 0.0, ..r.clone() })
+        .collect();
+    (recs, rec.complexity)
+}
+
+/// A swarm with a communication radius flies the same records, bit for bit (timings aside),
+/// on one thread, on two (solves drawn in blocks from a shared queue) and without obstacle
+/// culling: every state, input, cost, distance list and prediction.
+#[test]
+fn a_radius_swarm_flies_identical_records_on_one_and_two_threads_and_without_culling() {
+    let s = radius_swarm(2.0, 1.0);
+    let (base, _) = untimed_records(&s, toml::toml! { threads = 1 });
+    assert_eq!(base.len(), 40 * 25);
+    assert!(base.iter().any(|r| !r.neighbour_distances.is_empty() && r.neighbour_distances.len() < 39), "the radius must cut");
+    let (two, _) = untimed_records(&s, toml::toml! { threads = 2 });
+    assert!(two == base, "threads = 2 changed the records");
+    let (all, _) = untimed_records(
+        &s,
+        toml::toml! { threads = 2
+        all_obstacles = true },
+    );
+    assert!(all == base, "no culling changed the records");
+}
+
+/// The `complexity` column counts the neighbours a UAV's NLP carries: with a radius, the mean
+/// over UAVs and steps of the UAVs in range (what the records list), not n − 1.
+#[test]
+fn complexity_counts_only_the_neighbours_in_range() {
+    let s = radius_swarm(1.7, 0.4);
+    let (recs, c) = untimed_records(&s, toml::Table::new());
+    let in_range = recs.iter().map(|r| r.neighbour_distances.len()).sum::<usize>() as f64 / recs.len() as f64;
+    assert!(in_range > 1.0 && in_range < 20.0, "mean neighbours in range {in_range}");
+    let fixed = (4 * s.horizon.segments + s.obstacles.len() + 1) as f64;
+    assert_eq!(c.complexity, (fixed + in_range).powi(3));
+    assert!(c.complexity < (fixed + 39.0).powi(3));
+    // All-to-all it is n − 1 = 39 exactly.
+    let mut wide = s.clone();
+    wide.communication.radius_m = None;
+    let (_, c) = untimed_records(&wide, toml::Table::new());
+    assert_eq!(c.complexity, (fixed + 39.0).powi(3));
+}

@@ -31,7 +31,105 @@ pub struct SpatialGrid<'a> {
     points: &'a [Vec3],
     cell: f64,
     /// `None`: the extent is too large for a grid (see the module doc); queries scan all points.
-    cells: Option<HashMap<Cell, Vec<usize>>>,
+    cells: Option<Buckets>,
+}
+
+/// The cells' contents. A swarm's bounding box usually holds few cells per point, and then a
+/// dense array over the box (compressed rows: each cell's points contiguous, in ascending
+/// index order) answers a cell lookup with index arithmetic instead of hashing a key; a
+/// sparse cloud whose box would need many more cells than points is hashed instead.
+#[derive(Debug, Clone)]
+enum Buckets {
+    Dense {
+        /// The smallest cell key in each axis, and the box's size in cells.
+        lo: Cell,
+        dims: Cell,
+        /// Points of cell c (row-major index): `ids[start[c]..start[c + 1]]`.
+        start: Vec<usize>,
+        ids: Vec<usize>,
+    },
+    Hashed(HashMap<Cell, Vec<usize>>),
+}
+
+/// Dense cells per point allowed before hashing instead (and at least this many in all).
+const DENSE_CELLS_PER_POINT: i64 = 8;
+const DENSE_MIN_CELLS: i64 = 64;
+
+impl Buckets {
+    fn build(points: &[Vec3], cell: f64) -> Self {
+        Self::build_with(points, cell, DENSE_CELLS_PER_POINT)
+    }
+
+    /// [`build`](Self::build) with `per_point` dense cells allowed per point (tests force the
+    /// hashed layout with 0).
+    fn build_with(points: &[Vec3], cell: f64, per_point: i64) -> Self {
+        let keys: Vec<Cell> = points.iter().map(|p| key(p, cell)).collect();
+        let (lo, hi) = keys.iter().fold(((i64::MAX, i64::MAX, i64::MAX), (i64::MIN, i64::MIN, i64::MIN)), |(lo, hi), k| {
+            ((lo.0.min(k.0), lo.1.min(k.1), lo.2.min(k.2)), (hi.0.max(k.0), hi.1.max(k.1), hi.2.max(k.2)))
+        });
+        let budget = if per_point == 0 { 0 } else { (points.len() as i64).saturating_mul(per_point).max(DENSE_MIN_CELLS) };
+        // Keys are within ±MAX_KEY (2⁴⁰), so each side fits; the product is checked.
+        let dims = (hi.0 - lo.0 + 1, hi.1 - lo.1 + 1, hi.2 - lo.2 + 1);
+        let total = dims.0.checked_mul(dims.1).and_then(|c| c.checked_mul(dims.2)).filter(|&c| !points.is_empty() && c <= budget);
+        let Some(total) = total else {
+            let mut cells: HashMap<Cell, Vec<usize>> = HashMap::with_capacity(points.len());
+            for (i, k) in keys.into_iter().enumerate() {
+                cells.entry(k).or_default().push(i);
+            }
+            return Buckets::Hashed(cells);
+        };
+        let index = |k: &Cell| (((k.0 - lo.0) * dims.1 + (k.1 - lo.1)) * dims.2 + (k.2 - lo.2)) as usize;
+        // Counting sort by cell: stable, so each cell's points stay in ascending order.
+        let mut start = vec![0usize; total as usize + 1];
+        for k in &keys {
+            start[index(k) + 1] += 1;
+        }
+        for c in 0..total as usize {
+            start[c + 1] += start[c];
+        }
+        let mut fill = start.clone();
+        let mut ids = vec![0usize; points.len()];
+        for (i, k) in keys.iter().enumerate() {
+            let c = index(k);
+            ids[fill[c]] = i;
+            fill[c] += 1;
+        }
+        Buckets::Dense { lo, dims, start, ids }
+    }
+
+    /// Calls `visit` with the points of every cell within `reach` cells of `c` in each axis.
+    fn around(&self, c: Cell, reach: i64, mut visit: impl FnMut(&[usize])) {
+        match self {
+            Buckets::Dense { lo, dims, start, ids } => {
+                // The query's cube clipped to the box (a query point may lie outside it).
+                let span = |c: i64, lo: i64, d: i64| ((c - reach).max(lo), (c + reach).min(lo + d - 1));
+                let (x0, x1) = span(c.0, lo.0, dims.0);
+                let (y0, y1) = span(c.1, lo.1, dims.1);
+                let (z0, z1) = span(c.2, lo.2, dims.2);
+                for x in x0..=x1 {
+                    for y in y0..=y1 {
+                        // Along z the cells are contiguous: one slice for the whole run.
+                        if z0 > z1 {
+                            continue;
+                        }
+                        let row = ((x - lo.0) * dims.1 + (y - lo.1)) * dims.2 - lo.2;
+                        visit(&ids[start[(row + z0) as usize]..start[(row + z1) as usize + 1]]);
+                    }
+                }
+            }
+            Buckets::Hashed(cells) => {
+                for dx in -reach..=reach {
+                    for dy in -reach..=reach {
+                        for dz in -reach..=reach {
+                            if let Some(ids) = cells.get(&(c.0 + dx, c.1 + dy, c.2 + dz)) {
+                                visit(ids);
+                            }
+                        }
+                    }
+                }
+            }
+        }
+    }
 }
 
 impl<'a> SpatialGrid<'a> {
@@ -40,13 +138,7 @@ impl<'a> SpatialGrid<'a> {
     pub fn new(points: &'a [Vec3], cell: f64) -> Self {
         let cell = cell.max(1e-9);
         let fits = cell.is_finite() && points.iter().all(|p| p.iter().all(|x| (x / cell).abs() < MAX_KEY));
-        let cells = fits.then(|| {
-            let mut cells: HashMap<Cell, Vec<usize>> = HashMap::with_capacity(points.len());
-            for (i, p) in points.iter().enumerate() {
-                cells.entry(key(p, cell)).or_default().push(i);
-            }
-            cells
-        });
+        let cells = fits.then(|| Buckets::build(points, cell));
         Self { points, cell, cells }
     }
 
@@ -54,27 +146,27 @@ impl<'a> SpatialGrid<'a> {
     /// visits (2·⌈r/cell⌉ + 1)³ cells, or scans every point when that is more (or the query
     /// point is off the grid).
     pub fn within(&self, p: &Vec3, r: f64) -> Vec<usize> {
+        let mut out = Vec::new();
+        self.within_into(p, r, &mut out);
+        out
+    }
+
+    /// [`within`](Self::within) into a caller's buffer (cleared first), for loops over many
+    /// queries.
+    pub fn within_into(&self, p: &Vec3, r: f64, out: &mut Vec<usize>) {
+        out.clear();
         let reach = (r / self.cell).ceil().max(0.0);
         let on_grid = p.iter().all(|x| (x / self.cell).abs() < MAX_KEY);
         let visits = (2.0 * reach + 1.0).powi(3);
         let cells = match &self.cells {
             Some(c) if on_grid && reach < MAX_KEY && visits <= (self.points.len() as f64).max(27.0) => c,
-            _ => return (0..self.points.len()).filter(|&j| (self.points[j] - p).norm() <= r).collect(),
-        };
-        let reach = reach as i64;
-        let mut out = Vec::new();
-        let (cx, cy, cz) = key(p, self.cell);
-        for dx in -reach..=reach {
-            for dy in -reach..=reach {
-                for dz in -reach..=reach {
-                    if let Some(ids) = cells.get(&(cx + dx, cy + dy, cz + dz)) {
-                        out.extend(ids.iter().copied().filter(|&j| (self.points[j] - p).norm() <= r));
-                    }
-                }
+            _ => {
+                out.extend((0..self.points.len()).filter(|&j| (self.points[j] - p).norm() <= r));
+                return;
             }
-        }
+        };
+        cells.around(key(p, self.cell), reach as i64, |ids| out.extend(ids.iter().copied().filter(|&j| (self.points[j] - p).norm() <= r)));
         out.sort_unstable();
-        out
     }
 
     /// For every point i, the other points within `r` of it, ascending (i excluded).
@@ -170,6 +262,37 @@ mod tests {
                 let brute: Vec<usize> = (0..n).filter(|&j| j != i && (pts[j] - pts[i]).norm() <= r).collect();
                 assert_eq!(lists[i], brute, "trial {trial}, point {i}");
             }
+        }
+    }
+
+    fn brute_lists(pts: &[Vec3], r: f64) -> Vec<Vec<usize>> {
+        (0..pts.len()).map(|i| (0..pts.len()).filter(|&j| j != i && (pts[j] - pts[i]).norm() <= r).collect()).collect()
+    }
+
+    proptest::proptest! {
+        /// The dense and the hashed cell layouts both give the brute-force neighbour lists, on
+        /// random clouds (clustered ones too, by a small extent), radii and cell sides.
+        #[test]
+        fn dense_and_hashed_cells_match_brute_force(
+            seed in 0u64..1_000_000,
+            n in 0usize..200,
+            extent in 0.05f64..40.0,
+            r in 0.01f64..6.0,
+            cell_factor in 0.2f64..3.0,
+        ) {
+            let mut rng = ChaCha8Rng::seed_from_u64(seed);
+            let pts = cloud(&mut rng, n, extent);
+            let want = brute_lists(&pts, r);
+            let cell = r * cell_factor;
+            let dense = SpatialGrid::new(&pts, cell);
+            proptest::prop_assert_eq!(dense.neighbour_lists(r), want.clone());
+            let hashed = SpatialGrid { points: &pts, cell, cells: Some(Buckets::build_with(&pts, cell, 0)) };
+            proptest::prop_assert!(matches!(hashed.cells, Some(Buckets::Hashed(_))));
+            proptest::prop_assert_eq!(hashed.neighbour_lists(r), want);
+            // A query point off the swarm's box is clipped, not mis-indexed.
+            let far = Vec3::new(extent * 3.0, -extent * 2.0, 1.0);
+            let brute: Vec<usize> = (0..n).filter(|&j| (pts[j] - far).norm() <= r * 4.0).collect();
+            proptest::prop_assert_eq!(dense.within(&far, r * 4.0), brute);
         }
     }
 

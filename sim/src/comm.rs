@@ -25,7 +25,7 @@ use planners::{NeighbourInfo, UavState, Vec3};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use serde::{Deserialize, Serialize};
-use std::collections::{HashMap, VecDeque};
+use std::collections::VecDeque;
 use std::sync::Arc;
 
 /// The `[comm]` section of an experiment file.
@@ -68,9 +68,10 @@ pub struct Communication {
     initial: Vec<UavState>,
     /// Per sender, its recent steps, oldest first.
     history: Vec<VecDeque<Sent>>,
-    /// received[i][j]: the newest broadcast of j that i has received, and its t_b (only the
-    /// senders i has ever been in range of have an entry).
-    received: Vec<HashMap<usize, (f64, Arc<Trajectory>)>>,
+    /// received[i]: (j, t_b, broadcast) for the newest broadcast of each sender j that i has
+    /// received, sorted by j (only the senders i has ever been in range of have an entry; a
+    /// few dozen at most, so a sorted list beats a hash map's per-access hashing).
+    received: Vec<Vec<(usize, f64, Arc<Trajectory>)>>,
     /// Communication radius, m; `None` = all-to-all.
     radius_m: Option<f64>,
     rng: ChaCha8Rng,
@@ -86,7 +87,7 @@ impl Communication {
             delta,
             initial: initial.to_vec(),
             history: vec![VecDeque::new(); n],
-            received: vec![HashMap::new(); n],
+            received: vec![Vec::new(); n],
             radius_m: None,
             rng: ChaCha8Rng::seed_from_u64(seed ^ 0xC011),
         }
@@ -141,7 +142,11 @@ impl Communication {
             for &i in receivers {
                 let lost = self.spec.loss_probability > 0.0 && self.rng.random::<f64>() < self.spec.loss_probability;
                 if !lost {
-                    self.received[i].insert(j, (tb, b.clone()));
+                    let got = &mut self.received[i];
+                    match got.binary_search_by_key(&j, |e| e.0) {
+                        Ok(k) => got[k] = (j, tb, b.clone()),
+                        Err(k) => got.insert(k, (j, tb, b.clone())),
+                    }
                 }
             }
         }
@@ -152,9 +157,10 @@ impl Communication {
                 senders
                     .iter()
                     .map(|&j| {
-                        let (tb, traj) = match self.received[i].get(&j) {
-                            Some((tb, traj)) => (*tb, (**traj).clone()),
-                            None => {
+                        let got = &self.received[i];
+                        let (tb, traj) = match got.binary_search_by_key(&j, |e| e.0) {
+                            Ok(k) => (got[k].1, (*got[k].2).clone()),
+                            Err(_) => {
                                 let s = self.initial[j];
                                 (0.0, Trajectory::hover(s.p, s.v, self.stages, self.h))
                             }
@@ -186,6 +192,7 @@ impl Communication {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use std::collections::HashMap;
 
     fn two() -> [UavState; 2] {
         [UavState { p: Vec3::zeros(), v: Vec3::new(0.1, 0.0, 0.0) }, UavState { p: Vec3::new(1.0, 0.0, 0.0), v: Vec3::zeros() }]
@@ -202,6 +209,60 @@ mod tests {
         for x in s.iter_mut() {
             let (p, v) = exact_step(&x.p, &x.v, &Vec3::zeros(), 0.1);
             *x = UavState { p, v };
+        }
+    }
+
+    /// Who hears whom through the grid is exactly the brute-force "within the radius" relation,
+    /// on random swarms (dense and clustered, radii below and above the spacing).
+    #[test]
+    fn links_match_brute_force_on_random_swarms() {
+        let mut rng = ChaCha8Rng::seed_from_u64(3);
+        for trial in 0..80 {
+            let n = rng.random_range(1..250);
+            let extent = rng.random_range(0.2..40.0);
+            let states: Vec<UavState> = (0..n)
+                .map(|_| UavState {
+                    p: Vec3::new(rng.random_range(-extent..extent), rng.random_range(-extent..extent) * 0.1, rng.random_range(0.5..1.5)),
+                    v: Vec3::zeros(),
+                })
+                .collect();
+            let r = rng.random_range(0.05..4.0);
+            let c = Communication::new(&states, 4, 0.1, 0.1, CommSpec::default(), 0).with_radius(Some(r));
+            let brute: Vec<Vec<usize>> =
+                (0..n).map(|i| (0..n).filter(|&j| j != i && (states[j].p - states[i].p).norm() <= r).collect()).collect();
+            assert_eq!(c.links(&states), brute, "trial {trial}");
+        }
+    }
+
+    /// With losses, a receiver's store of broadcasts (sorted by sender) gives what a map from
+    /// sender to newest broadcast gives: the age of each delivery is the time since the last
+    /// delivery that was not lost, per (sender, receiver) pair, in a swarm where links change.
+    #[test]
+    fn lossy_deliveries_age_per_pair_as_a_map_would() {
+        let spec = CommSpec { delay_s: 0.0, loss_probability: 0.4 };
+        let mut s: Vec<UavState> = (0..12).map(|k| UavState { p: Vec3::new(k as f64 * 0.5, 0.0, 1.0), v: Vec3::zeros() }).collect();
+        let mut c = Communication::new(&s, 4, 0.1, 0.1, spec, 9).with_radius(Some(1.2));
+        let mut last_fresh: HashMap<(usize, usize), f64> = HashMap::new();
+        for k in 0..60 {
+            let t = k as f64 * 0.1;
+            let d = c.deliver(t, &s);
+            for (i, nbs) in d.iter().enumerate() {
+                for nb in nbs {
+                    if nb.age_s.abs() < 1e-12 {
+                        last_fresh.insert((i, nb.id), t);
+                    } else {
+                        // Never received: hover from the initial state, aged since t = 0.
+                        let since = last_fresh.get(&(i, nb.id)).copied().unwrap_or(0.0);
+                        assert!((nb.age_s - (t - since)).abs() < 1e-9, "t = {t}, {i} <- {}: age {}", nb.id, nb.age_s);
+                    }
+                }
+            }
+            let plans: Vec<Trajectory> = (0..12).map(|_| ramp()).collect();
+            c.record(t, &s, &vec![Vec3::zeros(); 12], plans);
+            // The swarm stretches: links break as it goes.
+            for (j, x) in s.iter_mut().enumerate() {
+                x.p.x += 0.002 * j as f64;
+            }
         }
     }
 

@@ -83,6 +83,7 @@ pub fn run_with_plant(
     let mut records = Vec::new();
     let max_steps = (scenario.termination.time_cap_s / dt).round() as usize;
     let mut step = 0;
+    let mut planar_scratch = PlanarScratch::default();
     // Set when the planner cannot go on (an external program failed): the run ends as failed.
     let mut failure = None;
     let reached = loop {
@@ -112,7 +113,7 @@ pub fn run_with_plant(
             inputs.push(input);
             let (phi_c, theta_c) = reference_attitude(&input, veh.mass_kg, veh.yaw_rad, veh.gravity_m_s2);
             let parts = plan_cost_parts(&plan.prediction, i, scenario, &formation, &neighbours[i], false);
-            let planar = plan_cost_parts(&plan.prediction, i, scenario, &formation, &neighbours[i], true);
+            let planar = planar_scratch.parts(&plan.prediction, i, scenario, &formation, &neighbours[i]);
             let obstacle_distances: Vec<f64> = snaps.iter().map(|o| horizontal_distance(&truth[i].p, &o.center)).collect();
             let min_obstacle_distance = obstacle_distances.iter().copied().fold(f64::INFINITY, f64::min);
             let min_obstacle_clearance = obstacle_distances.iter().zip(&snaps).map(|(d, o)| d - o.radius).fold(f64::INFINITY, f64::min);
@@ -186,21 +187,61 @@ pub fn plan_cost_parts(
     neighbours: &[NeighbourInfo],
     planar: bool,
 ) -> CostParts {
-    let u = &scenario.uavs[i];
-    let flat = |v: &Vec3| if planar { Vec3::new(v.x, v.y, 0.0) } else { *v };
-    let flatten = |t: &Trajectory| Trajectory {
-        h: t.h,
-        p: t.p.iter().map(flat).collect(),
-        v: t.v.iter().map(flat).collect(),
-        a: t.a.iter().map(flat).collect(),
-    };
-    let plan = flatten(plan);
-    let nb_traj: Vec<(Vec<Vec3>, Vec3)> = neighbours
-        .iter()
-        .filter_map(|nb| formation.get(i, nb.id).map(|t| (nb.trajectory.p.iter().map(flat).collect(), flat(&t))))
-        .collect();
-    let nb: Vec<(&[Vec3], Vec3)> = nb_traj.iter().map(|(p, t)| (&p[..], *t)).collect();
-    horizon_parts(&plan, &flat(&u.target_position), &flat(&u.target_velocity), &nb)
+    if planar {
+        PlanarScratch::default().parts(plan, i, scenario, formation, neighbours)
+    } else {
+        let u = &scenario.uavs[i];
+        // The broadcasts' positions are used in place: no copy per neighbour.
+        let nb: Vec<(&[Vec3], Vec3)> =
+            neighbours.iter().filter_map(|nb| formation.get(i, nb.id).map(|t| (&nb.trajectory.p[..], t))).collect();
+        horizon_parts(plan, &u.target_position, &u.target_velocity, &nb)
+    }
+}
+
+/// Buffers for the planar cost: the plan and the formation neighbours' positions with z
+/// dropped, reused from one UAV to the next (the runner evaluates it for every UAV and step,
+/// and a fresh copy per neighbour made it the runner's largest cost at n = 1000).
+#[derive(Default)]
+struct PlanarScratch {
+    plan: Option<Trajectory>,
+    /// The formation neighbours' flattened positions, one after the other.
+    positions: Vec<Vec3>,
+    /// (offset into `positions`, length, flattened θ_ij) per formation neighbour.
+    spans: Vec<(usize, usize, Vec3)>,
+}
+
+impl PlanarScratch {
+    fn parts(
+        &mut self,
+        plan: &Trajectory,
+        i: usize,
+        scenario: &Scenario,
+        formation: &planners::scenario::FormationOffsets,
+        neighbours: &[NeighbourInfo],
+    ) -> CostParts {
+        let flat = |v: &Vec3| Vec3::new(v.x, v.y, 0.0);
+        let refill = |dst: &mut Vec<Vec3>, src: &[Vec3]| {
+            dst.clear();
+            dst.extend(src.iter().map(flat));
+        };
+        let fp = self.plan.get_or_insert_with(|| Trajectory { h: plan.h, p: Vec::new(), v: Vec::new(), a: Vec::new() });
+        fp.h = plan.h;
+        refill(&mut fp.p, &plan.p);
+        refill(&mut fp.v, &plan.v);
+        refill(&mut fp.a, &plan.a);
+        self.positions.clear();
+        self.spans.clear();
+        for nb in neighbours {
+            if let Some(t) = formation.get(i, nb.id) {
+                let start = self.positions.len();
+                self.positions.extend(nb.trajectory.p.iter().map(flat));
+                self.spans.push((start, nb.trajectory.p.len(), flat(&t)));
+            }
+        }
+        let nb: Vec<(&[Vec3], Vec3)> = self.spans.iter().map(|&(s, len, t)| (&self.positions[s..s + len], t)).collect();
+        let u = &scenario.uavs[i];
+        horizon_parts(fp, &flat(&u.target_position), &flat(&u.target_velocity), &nb)
+    }
 }
 
 fn check_plans(plans: &[UavPlan], n: usize, stages: usize, label: &str) -> Result<()> {
