@@ -15,7 +15,7 @@ APT_PACKAGES := coinor-libipopt1v5 python3
 SUDO := $(shell [ "$$(id -u)" -eq 0 ] || echo sudo)
 EXPERIMENTS := $(sort $(wildcard experiments/*.toml))
 
-.PHONY: reproduce test deps build bench clean-results lint test-no-ipopt
+.PHONY: reproduce test deps build bench clean-results lint test-no-ipopt solver-instances bench-peers
 
 deps:
 	@command -v $(CARGO) >/dev/null || { echo "cargo not found: install Rust (https://rustup.rs)"; exit 1; }
@@ -45,4 +45,30 @@ test-no-ipopt:
 	$(CARGO) test $(RELEASE) -p planners --no-default-features
 
 bench: deps
-	$(CARGO) bench --locked -p harness --bench dnmpc_step --bench planner_step
+	$(CARGO) bench --locked -p harness --bench dnmpc_step --bench planner_step --bench backends
+
+# The solver comparison (issue 11): the same DNMPC NLP instances (eq. 23) solved by every
+# backend of experiments/solvers/backends.toml and by a CasADi + Ipopt peer, side by side.
+#   make solver-instances  dump instances from paper_3uav, sweep_m and moving_obstacle, tag them
+#   make bench-peers       the set if missing, the Rust backends, the CasADi peer (in a venv), merged
+# Not part of `make test` or `make reproduce`. SOLVERS_OUT=/tmp/x writes elsewhere.
+SOLVERS_OUT ?= results/solvers
+SOLVER_INSTANCES ?= $(SOLVERS_OUT)/instances
+SOLVER_SOURCES := paper_3uav sweep_m moving_obstacle
+SOLVER_DUMP_EVERY ?= 10
+SOLVER_MAX_PER_GROUP ?= 30
+PEERS_VENV ?= .venv-peers
+
+solver-instances: build
+	@set -e; d=$$(mktemp -d); trap 'rm -rf "$$d"' EXIT; \
+	for e in $(SOLVER_SOURCES); do echo "== dumping $$e"; $(BIN) run experiments/$$e.toml --out "$$d" --dump-instances $(SOLVER_DUMP_EVERY) --force >/dev/null; done; \
+	$(BIN) solvers instances --dumps "$$d" --out $(SOLVER_INSTANCES) --max-per-group $(SOLVER_MAX_PER_GROUP)
+
+bench-peers: build
+	@[ -f $(SOLVER_INSTANCES)/index.csv ] || $(MAKE) solver-instances SOLVER_INSTANCES=$(SOLVER_INSTANCES)
+	@[ -x $(PEERS_VENV)/bin/python ] || { python3 -m venv $(PEERS_VENV) || { echo "python3 -m venv failed: install python3-venv"; exit 1; }; }
+	@$(PEERS_VENV)/bin/python -c "import casadi, numpy" 2>/dev/null || $(PEERS_VENV)/bin/pip install -q casadi numpy
+	$(BIN) solvers run --instances $(SOLVER_INSTANCES) --out $(SOLVERS_OUT)/rust
+	@set -e; d=$$(mktemp -d); trap 'rm -rf "$$d"' EXIT; \
+	$(PEERS_VENV)/bin/python benches/peers/casadi_dnmpc.py --instances $(SOLVER_INSTANCES) --rust-runs $(SOLVERS_OUT)/rust/runs.csv --out "$$d/casadi_ipopt.csv"; \
+	$(BIN) solvers compare --instances $(SOLVER_INSTANCES) --runs $(SOLVERS_OUT)/rust/runs.csv "$$d/casadi_ipopt.csv" --out $(SOLVERS_OUT)/comparison

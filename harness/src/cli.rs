@@ -80,6 +80,11 @@ enum Command {
         #[arg(long, default_value = "results")]
         results: PathBuf,
     },
+    /// Compare solver backends on dumped NLP instances: `solvers instances|run|compare`.
+    Solvers {
+        #[command(subcommand)]
+        cmd: crate::solvers::command::SolversCommand,
+    },
     /// Solve one UAV's NLP from a JSON instance and print the result as JSON.
     Solve {
         #[arg(long)]
@@ -209,6 +214,7 @@ fn dispatch(cmd: Command) -> Result<()> {
             }
             crate::stdout::print(&text)
         }
+        Command::Solvers { cmd } => crate::solvers::command::dispatch(cmd),
         Command::Report { experiments, results } => {
             crate::report::write_report(&experiments, &results)?;
             println(&format!("wrote {}", results.join("REPORT.md").display()))

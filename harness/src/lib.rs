@@ -22,6 +22,7 @@ pub mod report;
 pub mod rss;
 pub mod scenario_gen;
 pub mod shard;
+pub mod solvers;
 pub mod staging;
 pub mod stdout;
 pub mod tables;

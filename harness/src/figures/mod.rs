@@ -18,6 +18,7 @@ pub mod legend;
 pub mod marks;
 pub mod mismatch;
 pub mod panel;
+pub mod performance_profile;
 pub mod run_series;
 pub mod scene;
 pub mod series;

@@ -1,0 +1,49 @@
+//! The solver comparison (`swarmbench solvers …`): the same per-UAV DNMPC NLPs (eq. 23),
+//! dumped from closed-loop runs, solved by every backend side by side.
+//!
+//! - [`instance_set`]: `solvers instances` collects dumped instances into a tagged set
+//!   ([`category`]: start, collision, near_neighbour, obstacles, near_target, transit; M);
+//! - [`config`]: the labelled backend variants (`experiments/solvers/backends.toml`);
+//! - [`solve`]: `solvers run` solves every instance with every variant, repeated for timing;
+//! - [`record`]: one solve's row, the CSV columns peers outside Rust write too
+//!   (`benches/peers/casadi_dnmpc.py`);
+//! - [`compare`], [`stats`]: objectives relative to the best, shifted geometric means,
+//!   success rates and the performance profile (`solvers compare` merges peers' rows in).
+//!
+//! Output folders are written all-or-nothing with a manifest ([`crate::staging`]).
+
+pub mod category;
+pub mod command;
+pub mod compare;
+pub mod config;
+pub mod csv_file;
+pub mod instance_set;
+pub mod record;
+pub mod solve;
+pub mod stats;
+
+/// The 1-, 5- and 15-minute load averages (timings on a shared machine need them).
+pub fn load_average() -> String {
+    std::fs::read_to_string("/proc/loadavg")
+        .map(|s| s.split_whitespace().take(3).collect::<Vec<_>>().join(" "))
+        .unwrap_or_else(|_| "unknown".into())
+}
+
+/// What produced an output folder: the fields every results manifest carries.
+pub fn provenance() -> serde_json::Value {
+    let (git_revision, git_dirty) = crate::manifest::git_revision();
+    serde_json::json!({
+        "command": std::env::args().collect::<Vec<_>>(),
+        "swarmbench_version": env!("CARGO_PKG_VERSION"),
+        "git_revision": git_revision,
+        "git_dirty": git_dirty,
+        "crates": crate::manifest::crate_versions(),
+        "build_profile": crate::manifest::build_profile(),
+        "machine": crate::manifest::machine(),
+        "date_utc": crate::manifest::now_utc(),
+        "load_average": load_average(),
+    })
+}
+
+#[cfg(test)]
+mod tests;

@@ -1,0 +1,104 @@
+//! One solve's row (instance × backend) and its CSV form, shared by the Rust backends and by
+//! peers outside Rust (`benches/peers/casadi_dnmpc.py` writes the same columns).
+//!
+//! Columns: `instance` (the set's id), `backend` (label), `status` (`converged`,
+//! `max_iterations`, `stalled`, `non_finite`, `failed`), `objective` (eq. 23 at the returned
+//! point, as the backend's own code evaluates it), `objective_start` (at the common start
+//! point), `iterations`, `evaluations` (objective evaluations; −1 when a peer cannot count
+//! them), `solve_time_s` (median over `repeats` solves, the solve call alone), `repeats`,
+//! `x` (the returned point σ_1x … σ_Mz ω, space-separated, exact round-trip digits).
+
+use super::csv_file::{bad, format_point, CsvFile};
+use crate::error::Result;
+use crate::tables::{Cell, Row};
+use planners::solver::Outcome;
+use std::path::Path;
+
+/// The statuses a row may carry; only `converged` counts as a success.
+pub const STATUSES: [&str; 5] = ["converged", "max_iterations", "stalled", "non_finite", "failed"];
+
+/// A solver outcome as a status.
+pub fn status_of(o: Outcome) -> &'static str {
+    match o {
+        Outcome::Converged => "converged",
+        Outcome::MaxIterations => "max_iterations",
+        Outcome::Stalled => "stalled",
+        Outcome::NonFinite => "non_finite",
+        Outcome::Failed => "failed",
+    }
+}
+
+/// One solve of one instance by one backend.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SolveRecord {
+    pub instance: String,
+    pub backend: String,
+    pub status: String,
+    pub objective: f64,
+    pub objective_start: f64,
+    pub iterations: i64,
+    pub evaluations: i64,
+    pub solve_time_s: f64,
+    pub repeats: i64,
+    pub x: Vec<f64>,
+}
+
+impl SolveRecord {
+    /// Whether the backend reported convergence with a finite objective.
+    pub fn success(&self) -> bool {
+        self.status == "converged" && self.objective.is_finite()
+    }
+
+    pub fn row(&self) -> Row {
+        vec![
+            ("instance".into(), Cell::Str(self.instance.clone())),
+            ("backend".into(), Cell::Str(self.backend.clone())),
+            ("status".into(), Cell::Str(self.status.clone())),
+            ("objective".into(), Cell::F64(self.objective)),
+            ("objective_start".into(), Cell::F64(self.objective_start)),
+            ("iterations".into(), Cell::I64(self.iterations)),
+            ("evaluations".into(), Cell::I64(self.evaluations)),
+            ("solve_time_s".into(), Cell::F64(self.solve_time_s)),
+            ("repeats".into(), Cell::I64(self.repeats)),
+            ("x".into(), Cell::Str(format_point(&self.x))),
+        ]
+    }
+}
+
+/// The columns [`read`] needs.
+pub const COLUMNS: [&str; 10] =
+    ["instance", "backend", "status", "objective", "objective_start", "iterations", "evaluations", "solve_time_s", "repeats", "x"];
+
+/// Reads a runs CSV (ours or a peer's).
+pub fn read(path: &Path) -> Result<Vec<SolveRecord>> {
+    let f = CsvFile::read(path, &COLUMNS)?;
+    let mut out = Vec::new();
+    for r in f.records() {
+        let status = r.str("status")?.to_string();
+        if !STATUSES.contains(&status.as_str()) {
+            return Err(bad(path, "status", format!("`{status}` is not one of {}", STATUSES.join(", "))));
+        }
+        let backend = r.str("backend")?.to_string();
+        super::config::check_label(&backend).map_err(|e| bad(path, "backend", e))?;
+        out.push(SolveRecord {
+            instance: r.str("instance")?.to_string(),
+            backend,
+            status,
+            objective: r.f64("objective")?,
+            objective_start: r.f64("objective_start")?,
+            iterations: r.i64("iterations")?,
+            evaluations: r.i64("evaluations")?,
+            solve_time_s: r.f64("solve_time_s")?,
+            repeats: r.i64("repeats")?,
+            x: r.f64_list("x")?,
+        });
+    }
+    Ok(out)
+}
+
+/// The rows as CSV bytes (the tables' one CSV writer).
+pub fn csv(rows: &[SolveRecord]) -> Result<Vec<u8>> {
+    let rows: Vec<Row> = rows.iter().map(SolveRecord::row).collect();
+    let mut df = crate::tables::frame(&rows)?;
+    Ok(crate::tables::csv_bytes(&mut df)?)
+}
