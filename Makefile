@@ -56,7 +56,7 @@ SOLVERS_OUT ?= results/solvers
 SOLVER_INSTANCES ?= $(SOLVERS_OUT)/instances
 SOLVER_SOURCES := paper_3uav sweep_m moving_obstacle
 SOLVER_DUMP_EVERY ?= 10
-SOLVER_MAX_PER_GROUP ?= 30
+SOLVER_MAX_PER_GROUP ?= 20
 PEERS_VENV ?= .venv-peers
 
 solver-instances: build

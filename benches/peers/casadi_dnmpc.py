@@ -143,20 +143,35 @@ def read_csv(path):
 def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--instances", required=True, type=Path, help="instance set folder (index.csv)")
-    ap.add_argument("--rust-runs", required=True, type=Path, help="runs.csv of `swarmbench solvers run` on the same set")
+    ap.add_argument("--rust-runs", type=Path, help="runs.csv of `swarmbench solvers run` on the same set: solve its instances and check the objective at its points (default: every instance, no check)")
+    ap.add_argument("--check-only", action="store_true", help="with --rust-runs: only the objective check, added to the existing FILE.json")
     ap.add_argument("--out", required=True, type=Path, help="runs CSV to write (FILE.json beside it)")
     ap.add_argument("--repeats", type=int, default=5)
+    ap.add_argument("--limit", type=int, help="only the first N instances of every (category, M) group, as `solvers run --limit N`")
     args = ap.parse_args()
     if args.repeats < 1:
         sys.exit("casadi_dnmpc.py: --repeats: expected at least 1")
 
+    if args.check_only and args.rust_runs is None:
+        sys.exit("casadi_dnmpc.py: --check-only needs --rust-runs")
     index = read_csv(args.instances / "index.csv")
     rust = {}
-    for r in read_csv(args.rust_runs):
-        rust.setdefault(r["instance"], []).append(r)
-    if not set(rust) <= {e["instance"] for e in index}:
-        sys.exit(f"casadi_dnmpc.py: {args.rust_runs}: instances not in {args.instances}")
-    wanted = [e for e in index if e["instance"] in rust]  # the instances the Rust run solved
+    if args.rust_runs is not None:
+        for r in read_csv(args.rust_runs):
+            rust.setdefault(r["instance"], []).append(r)
+        if not set(rust) <= {e["instance"] for e in index}:
+            sys.exit(f"casadi_dnmpc.py: {args.rust_runs}: instances not in {args.instances}")
+    # The instances the Rust run solved, or all of them.
+    wanted = [e for e in index if e["instance"] in rust] if rust else index
+    if args.limit is not None:
+        seen = {}
+        keep = []
+        for e in wanted:
+            g = (e["category"], e["segments"])
+            seen[g] = seen.get(g, 0) + 1
+            if seen[g] <= args.limit:
+                keep.append(e)
+        wanted = keep
 
     opts = {
         "print_time": False,
@@ -170,7 +185,7 @@ def main():
         fun = ca.Function("f", [x], [f])
         x0 = start_point(inst)
         # Same problem: our objective at the start and at every Rust solution vs Rust's.
-        for r in rust[e["instance"]]:
+        for r in rust.get(e["instance"], []):
             points = [(x0, float(r["objective_start"]), "start")]
             if r["x"].strip():
                 points.append((np.array([float(t) for t in r["x"].split()]), float(r["objective"]), r["backend"]))
@@ -183,6 +198,8 @@ def main():
                 if diff > check["max_rel_diff"]:
                     check["max_rel_diff"] = diff
                     check["worst"] = {"instance": e["instance"], "point": what, "casadi": ours, "rust": ref}
+        if args.check_only:
+            continue
         solver = ca.nlpsol("s", "ipopt", {"x": x, "f": f}, opts)
         times, first = [], None
         for _ in range(args.repeats):
@@ -211,6 +228,13 @@ def main():
         if (k + 1) % 50 == 0:
             print(f"casadi_dnmpc: {k + 1}/{len(wanted)} instances", file=sys.stderr)
 
+    meta_file = args.out.with_suffix(".json")
+    if args.check_only:
+        meta = json.loads(meta_file.read_text())
+        meta["objective_check"] = check
+        meta_file.write_text(json.dumps(meta, indent=2) + "\n")
+        print(f"casadi_dnmpc: objective vs Rust at {check['points']} points: max relative difference {check['max_rel_diff']:.3e}")
+        return
     args.out.parent.mkdir(parents=True, exist_ok=True)
     cols = ["instance", "backend", "status", "objective", "objective_start", "iterations", "evaluations", "solve_time_s", "repeats", "x"]
     with open(args.out, "w", newline="") as f:
@@ -228,10 +252,10 @@ def main():
         "timing": "wall time of the solver(...) call alone; SX graph and nlpsol construction excluded; median of repeats",
         "repeats": args.repeats,
         "instances": len(rows),
-        "objective_check": check,
+        "objective_check": check if rust else "not run (no --rust-runs)",
         "wall_time_s": time.perf_counter() - t0,
     }
-    args.out.with_suffix(".json").write_text(json.dumps(meta, indent=2) + "\n")
+    meta_file.write_text(json.dumps(meta, indent=2) + "\n")
     print(
         f"casadi_dnmpc: {len(rows)} instances; objective vs Rust at {check['points']} points: "
         f"max relative difference {check['max_rel_diff']:.3e}; wrote {args.out}"
