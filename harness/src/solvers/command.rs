@@ -146,7 +146,7 @@ pub fn dispatch(cmd: SolversCommand) -> Result<()> {
         SolversCommand::Compare { instances, config, runs, out } => {
             crate::paths::check_out_dir("--out", &out)?;
             let config = Config::load(&config)?;
-            let set = InstanceSet::load(&instances)?;
+            let mut set = InstanceSet::load(&instances)?;
             let mut rows = Vec::new();
             let mut peers = Vec::new();
             for f in &runs {
@@ -158,6 +158,10 @@ pub fn dispatch(cmd: SolversCommand) -> Result<()> {
             if rows.is_empty() {
                 return Err(Error::Run("the runs files hold no rows".into()));
             }
+            // Compared: the instances some backend solved (a run with --limit covers a subset);
+            // a backend without a row on one of them counts as failed there.
+            let solved: std::collections::BTreeSet<&str> = rows.iter().map(|r| r.instance.as_str()).collect();
+            set.retain(|e| solved.contains(e.id.as_str()));
             write_comparison(&out, &set, &config, rows, peers, started)
         }
     }

@@ -10,7 +10,7 @@ use super::config::Config;
 use super::instance_set::{Entry, InstanceSet};
 use super::record::SolveRecord;
 use super::solve::median;
-use super::stats::{relative_gap, relative_to_best, shifted_geometric_mean};
+use super::stats::{relative_gap, relative_to_best, shifted_geometric_mean, worse};
 use crate::error::{Error, Result};
 use crate::figures::performance_profile::{self, ProfileInput};
 use crate::output::write_file;
@@ -174,7 +174,7 @@ pub fn summarize(set: &[Entry], table: &Table, config: &Config) -> Vec<SummaryLi
                 backend: label.clone(),
                 instances: ps.len(),
                 successes: rows.iter().filter(|r| ok(r)).count(),
-                worse: gaps.iter().filter(|x| !(**x <= config.gap_tolerance)).count(),
+                worse: gaps.iter().filter(|x| worse(**x, config.gap_tolerance)).count(),
                 max_gap: gaps.iter().copied().filter(|x| x.is_finite()).fold(0.0, f64::max),
                 max_objective_mismatch: ps.iter().map(|&p| table.mismatch(p, b)).filter(|x| x.is_finite()).fold(0.0, f64::max),
                 median_iterations: med(&|r| r.iterations as f64),
@@ -249,7 +249,7 @@ fn comparison_rows(set: &[Entry], table: &Table, config: &Config) -> Vec<Row> {
                 ("objective_start".into(), Cell::F64(r.map_or(f64::NAN, |r| r.objective_start))),
                 ("best_objective".into(), Cell::F64(table.best[p])),
                 ("rel_gap".into(), Cell::F64(gap)),
-                ("worse_than_best".into(), Cell::Bool(!(gap <= config.gap_tolerance))),
+                ("worse_than_best".into(), Cell::Bool(worse(gap, config.gap_tolerance))),
                 ("iterations".into(), Cell::I64(r.map_or(-1, |r| r.iterations))),
                 ("evaluations".into(), Cell::I64(r.map_or(-1, |r| r.evaluations))),
                 ("solve_time_s".into(), Cell::F64(r.map_or(f64::NAN, |r| r.solve_time_s))),
@@ -263,6 +263,9 @@ fn comparison_rows(set: &[Entry], table: &Table, config: &Config) -> Vec<Row> {
 fn summary_md(set: &InstanceSet, table: &Table, config: &Config, lines: &[SummaryLine], peers: &[serde_json::Value]) -> String {
     let reference = &table.backends[0];
     let rows: Vec<Row> = lines.iter().map(|l| l.row(reference)).collect();
+    let mut repeats: Vec<String> = table.cells.iter().flatten().flatten().map(|r| r.repeats.to_string()).collect();
+    repeats.sort();
+    repeats.dedup();
     let mut md = format!(
         "# Solver comparison\n\n{}\n\n{} instances from `{}`, {} backends; each solve repeated {} times \
          (median time; the solve call alone). A success is a `converged` status with a finite objective. \
@@ -278,7 +281,7 @@ fn summary_md(set: &InstanceSet, table: &Table, config: &Config, lines: &[Summar
         set.entries.len(),
         set.dir.display(),
         table.backends.len(),
-        config.repeats,
+        repeats.join(" or "),
         config.gap_tolerance,
         config.time_limit_s,
         super::load_average(),
@@ -294,7 +297,7 @@ fn summary_md(set: &InstanceSet, table: &Table, config: &Config, lines: &[Summar
     for (p, e) in set.entries.iter().enumerate() {
         for (b, label) in table.backends.iter().enumerate() {
             let gap = table.gap(p, b);
-            if !(gap <= config.gap_tolerance) {
+            if worse(gap, config.gap_tolerance) {
                 let status = table.cells[p][b].as_ref().map_or("missing", |r| r.status.as_str()).to_string();
                 flagged.push(format!("| {} | {} | {label} | {status} | {} |", e.id, e.category.tag(), fmt_num(gap)));
             }

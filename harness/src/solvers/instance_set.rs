@@ -199,18 +199,19 @@ impl InstanceSet {
     /// The first `n` instances of every (category, M) group, for a quick run.
     pub fn limit_per_group(&mut self, n: usize) {
         let mut seen: BTreeMap<(Category, usize), usize> = BTreeMap::new();
-        let keep: Vec<bool> = self
-            .entries
-            .iter()
-            .map(|e| {
-                let c = seen.entry((e.category, e.segments)).or_default();
-                *c += 1;
-                *c <= n
-            })
-            .collect();
-        let mut k = keep.iter();
+        self.retain(|e| {
+            let c = seen.entry((e.category, e.segments)).or_default();
+            *c += 1;
+            *c <= n
+        });
+    }
+
+    /// Keeps the instances whose entry passes `keep` (called once per entry, in order).
+    pub fn retain(&mut self, mut keep: impl FnMut(&Entry) -> bool) {
+        let flags: Vec<bool> = self.entries.iter().map(&mut keep).collect();
+        let mut k = flags.iter();
         self.entries.retain(|_| *k.next().unwrap_or(&false));
-        let mut k = keep.iter();
+        let mut k = flags.iter();
         self.instances.retain(|_| *k.next().unwrap_or(&false));
     }
 }

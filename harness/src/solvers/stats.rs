@@ -14,7 +14,7 @@
 /// reports a shift at the scale of these solves. `None` for an empty list, a negative value or
 /// a shift ≤ 0.
 pub fn shifted_geometric_mean(values: &[f64], shift: f64) -> Option<f64> {
-    if values.is_empty() || !(shift > 0.0) || values.iter().any(|v| !(*v >= 0.0)) {
+    if values.is_empty() || shift.is_nan() || shift <= 0.0 || values.iter().any(|v| v.is_nan() || *v < 0.0) {
         return None;
     }
     let mean_log = values.iter().map(|v| (v + shift).ln()).sum::<f64>() / values.len() as f64;
@@ -35,6 +35,12 @@ pub fn relative_gap(f: f64, best: f64) -> f64 {
         return f64::NAN;
     }
     (f - best) / best.abs().max(f64::EPSILON)
+}
+
+/// Whether a gap counts as worse than the best: above `tolerance`, or unknown (NaN: no
+/// finite objective).
+pub fn worse(gap: f64, tolerance: f64) -> bool {
+    gap.is_nan() || gap > tolerance
 }
 
 #[cfg(test)]

@@ -64,7 +64,6 @@ fn instances_run_and_compare_end_to_end() {
     }
     peer[2].x[0] += 0.05;
     peer[2].objective = f64::NAN; // the peer's own value is re-evaluated by the Rust objective anyway
-    peer.truncate(3);
     let peer_csv = d.path().join("peer.csv");
     std::fs::write(&peer_csv, super::record::csv(&peer).unwrap()).unwrap();
     std::fs::write(peer_csv.with_extension("json"), "{\"peer\": \"test\", \"version\": \"1\"}").unwrap();
