@@ -25,6 +25,7 @@ pub mod report;
 pub mod rss;
 pub mod scenario_gen;
 pub mod shard;
+pub mod solvers;
 pub mod staging;
 pub mod stats;
 pub mod stdout;

@@ -21,6 +21,7 @@ pub mod legend;
 pub mod marks;
 pub mod mismatch;
 pub mod panel;
+pub mod performance_profile;
 pub mod rate_bars;
 pub mod run_series;
 pub mod scene;
