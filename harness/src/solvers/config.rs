@@ -23,6 +23,7 @@ use super::csv_file::plain_field;
 use crate::error::{Error, Result};
 use planners::backend_choice::BackendKind;
 use planners::ipopt::IpoptSettings;
+use planners::open_panoc::OpenSettings;
 use planners::solver::{Backend, Settings};
 use planners::{FieldError, InputError};
 use serde::{Deserialize, Serialize};
@@ -79,6 +80,7 @@ pub struct Variant {
     pub kind: BackendKind,
     native: Settings,
     ipopt: IpoptSettings,
+    open: OpenSettings,
 }
 
 impl Variant {
@@ -87,7 +89,7 @@ impl Variant {
             T::deserialize(toml::Value::Table(t.clone())).map_err(|e| FieldError::new(prefix, e.to_string()))
         }
         let at = format!("{prefix}settings");
-        let (mut native, mut ipopt) = (Settings::default(), IpoptSettings::default());
+        let (mut native, mut ipopt, mut open) = (Settings::default(), IpoptSettings::default(), OpenSettings::default());
         #[allow(unreachable_patterns)] // a kind added to planners needs its arm here; until then it is refused
         match spec.kind {
             BackendKind::Native => {
@@ -98,6 +100,10 @@ impl Variant {
                 ipopt = table(&spec.settings, &at)?;
                 ipopt.validate_at(&format!("{at}."))?;
             }
+            BackendKind::Open => {
+                open = table(&spec.settings, &at)?;
+                open.validate_at(&format!("{at}."))?;
+            }
             other => {
                 return Err(FieldError::new(
                     format!("{prefix}kind"),
@@ -106,12 +112,12 @@ impl Variant {
             }
         }
         spec.kind.check_available().map_err(|e| FieldError::new(format!("{prefix}kind"), e.reason))?;
-        Ok(Self { label: spec.label.clone(), kind: spec.kind, native, ipopt })
+        Ok(Self { label: spec.label.clone(), kind: spec.kind, native, ipopt, open })
     }
 
     /// A fresh backend for problems of `dim` variables.
     pub fn build(&self, dim: usize) -> Result<Box<dyn Backend>> {
-        self.kind.build(dim, self.native, self.ipopt).map_err(|e| Error::Run(format!("backend {}: {}", self.label, e)))
+        self.kind.build_with(dim, self.native, self.ipopt, self.open).map_err(|e| Error::Run(format!("backend {}: {}", self.label, e)))
     }
 
     /// The settings in force (defaults filled in), for the manifest.
@@ -120,6 +126,7 @@ impl Variant {
         match self.kind {
             BackendKind::Native => serde_json::to_value(self.native),
             BackendKind::Ipopt => serde_json::to_value(self.ipopt),
+            BackendKind::Open => serde_json::to_value(self.open),
             _ => Ok(serde_json::Value::Null),
         }
         .unwrap_or(serde_json::Value::Null)
