@@ -14,6 +14,7 @@
 
 use crate::error::Result;
 use crate::figures::panel::Scale;
+use crate::figures::performance_profile::{self, ProfileInput};
 use crate::figures::{band_lines, box_plots, rate_bars, BandPanel, BandPoint, BandSeries, BoxGroup, BoxPanel, RateBar};
 use crate::stats::bootstrap::median_interval;
 use crate::stats::groups::{number, planners, text, value};
@@ -73,6 +74,27 @@ fn sweep_x(row: &Row, column: &str) -> f64 {
     number(row, column)
 }
 
+/// The performance profile of the median per-UAV compute time over the instances: a run that
+/// did not succeed counts as a failure (Dolan & Moré's r_M), so the profile's plateau is the
+/// planner's success rate.
+fn compute_profile(dir: &Path, title: &str, rows: &[Row], labels: &[String]) -> Result<Vec<PathBuf>> {
+    let key = |r: &Row| (value(r, "instance").map(text).unwrap_or_default(), value(r, "seed").map(text).unwrap_or_default());
+    let mut keys: Vec<(String, String)> = rows.iter().map(key).collect();
+    keys.sort();
+    keys.dedup();
+    let series: Vec<ProfileInput> = labels
+        .iter()
+        .map(|l| ProfileInput {
+            label: l.clone(),
+            values: keys
+                .iter()
+                .map(|k| of_planner(rows, l).find(|r| &key(r) == k).filter(|r| succeeded(r)).map(|r| number(r, "median_step_time_s")))
+                .collect(),
+        })
+        .collect();
+    performance_profile::draw(&dir.join("family_compute_profile"), title, "median compute time per UAV", &series)
+}
+
 /// Writes the family figures of `rows` into `dir` (nothing if the rows hold no family).
 pub fn write(dir: &Path, title: &str, rows: &[Row], sweep_column: Option<&str>, settings: &Settings) -> Result<Vec<PathBuf>> {
     let family = rows.iter().find_map(|r| value(r, "family").map(text)).filter(|f| !f.is_empty());
@@ -110,6 +132,7 @@ pub fn write(dir: &Path, title: &str, rows: &[Row], sweep_column: Option<&str>, 
                     RateBar { label: l.clone(), count: k, trials: runs.len(), lo, hi }
                 })
                 .collect();
+            out.extend(compute_profile(dir, &caption("per-UAV compute time"), rows, &labels)?);
             let pct = (100.0 * settings.confidence).round();
             out.extend(rate_bars(
                 &dir.join("family_success"),
@@ -188,4 +211,61 @@ pub fn write(dir: &Path, title: &str, rows: &[Row], sweep_column: Option<&str>, 
         }
     }
     Ok(out)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::tables::Cell;
+
+    fn row(planner: &str, instance: i64, uavs: Option<f64>, outcome: &str, cost: f64) -> Row {
+        let mut r: Row = vec![
+            ("planner".into(), Cell::Str(planner.into())),
+            ("family".into(), Cell::Str("paper_layouts".into())),
+            ("instance".into(), Cell::I64(instance)),
+            ("seed".into(), Cell::I64(0)),
+            ("outcome".into(), Cell::Str(outcome.into())),
+            ("reached".into(), Cell::Bool(outcome == "success")),
+            ("avg_trajectory_cost".into(), Cell::F64(cost)),
+            ("median_step_time_s".into(), Cell::F64(1e-5 * cost)),
+            ("t_final_s".into(), Cell::F64(20.0 + cost)),
+        ];
+        if let Some(n) = uavs {
+            r.push(("uavs".into(), Cell::F64(n)));
+        }
+        r
+    }
+
+    #[test]
+    fn a_family_gets_distributions_rates_and_a_profile_and_a_swept_family_its_bands() {
+        let d = tempfile::tempdir().unwrap();
+        let rows: Vec<Row> = (0..6)
+            .flat_map(|k| [row("a", k, None, "success", 1.0 + k as f64), row("b", k, None, if k < 2 { "timeout" } else { "success" }, 2.0)])
+            .collect();
+        let files = write(d.path(), "t", &rows, None, &Settings::default()).unwrap();
+        let names: Vec<String> = files.iter().map(|f| f.file_stem().unwrap().to_string_lossy().into_owned()).collect();
+        for n in ["family_costs", "family_separations", "family_time", "family_success", "family_compute_profile"] {
+            assert!(names.iter().any(|x| x == n), "{n} missing from {names:?}");
+        }
+        let svg = std::fs::read_to_string(d.path().join("family_success.svg")).unwrap();
+        assert!(svg.contains("4 / 6") && svg.contains("6 / 6"), "the bars name their counts");
+        let swept: Vec<Row> = [2.0, 4.0].iter().flat_map(|&n| (0..3).map(move |k| row("a", k, Some(n), "success", n + k as f64))).collect();
+        let files = write(d.path(), "t", &swept, Some("uavs"), &Settings::default()).unwrap();
+        assert_eq!(files.len(), 4, "family_sweep and family_success_sweep, PNG and SVG: {files:?}");
+        assert!(
+            write(
+                d.path(),
+                "t",
+                &[row("a", 0, None, "success", 1.0)].map(|mut r| {
+                    r.retain(|(c, _)| c != "family");
+                    r
+                }),
+                None,
+                &Settings::default()
+            )
+            .unwrap()
+            .is_empty(),
+            "rows without a family get no family figures"
+        );
+    }
 }
