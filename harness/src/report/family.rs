@@ -15,14 +15,18 @@ use crate::tables::fmt_num;
 use polars::prelude::*;
 use std::path::Path;
 
+/// A single-flight verdict a family experiment re-evaluates per instance, on the rows of one
+/// planner (the single flight flew only DNMPC) or of all.
+type Base = (&'static str, Option<&'static str>);
+
 /// The single-flight verdicts whose claims a family experiment re-evaluates per instance, and
 /// the summary columns whose ratio between the sweep's last and first value it reports.
-const BASES: &[(&str, &[&str], &[&str])] = &[
-    ("family_paper_layouts", &["paper_3uav", "table2"], &[]),
-    ("family_table2_ipopt", &["table2"], &[]),
-    ("family_sweep_m", &["sweep_m"], &["accumulated_trajectory_cost", "avg_step_time_s"]),
-    ("family_sweep_beta2", &["sweep_beta2"], &["j_form", "j_tgt"]),
-    ("family_comm_delay", &["comm_delay"], &["avg_trajectory_cost", "t_final_s"]),
+const BASES: &[(&str, &[Base], &[&str])] = &[
+    ("family_paper_layouts", &[("paper_3uav", Some("dnmpc")), ("table2", None)], &[]),
+    ("family_table2_ipopt", &[("table2", None)], &[]),
+    ("family_sweep_m", &[("sweep_m", Some("dnmpc"))], &["accumulated_trajectory_cost", "avg_step_time_s"]),
+    ("family_sweep_beta2", &[("sweep_beta2", Some("dnmpc"))], &["j_form", "j_tgt"]),
+    ("family_comm_delay", &[("comm_delay", Some("dnmpc"))], &["avg_trajectory_cost", "t_final_s"]),
 ];
 
 /// The metrics of the Table-2 style distribution table: (column, heading).
@@ -46,7 +50,7 @@ pub fn verdict(name: &str, t: &SummaryTable, dir: &Path, sweep_column: Option<&s
         paper: format!(
             "{} instances of the `{family}` family. Each claim of the single flight{} is evaluated on every instance; rates carry Wilson {}% intervals, medians and paired ratios seeded percentile-bootstrap {}% intervals ({} resamples), paired tests are Wilcoxon signed-rank.",
             n,
-            if bases.is_empty() { String::new() } else { format!(" ({})", bases.join(", ")) },
+            if bases.is_empty() { String::new() } else { format!(" ({})", bases.iter().map(|b| b.0).collect::<Vec<_>>().join(", ")) },
             pct(settings.confidence),
             pct(settings.confidence),
             settings.bootstrap_resamples
@@ -56,8 +60,15 @@ pub fn verdict(name: &str, t: &SummaryTable, dir: &Path, sweep_column: Option<&s
     };
     out.comparison += &outcome_table(&dir.join("outcomes.csv"));
     out.comparison += &distribution_table(t, &settings);
-    for base in bases {
-        let per: Vec<Vec<Claim>> = by_instance.iter().map(|sub| claims::verdict(base, sub, &|_| None).claims).collect();
+    for (base, planner) in bases.iter() {
+        let per: Vec<Vec<Claim>> = by_instance
+            .iter()
+            .filter_map(|sub| match planner {
+                Some(p) => only(sub, p),
+                None => Some(SummaryTable { df: sub.df.clone() }),
+            })
+            .map(|sub| claims::verdict(base, &sub, &|_| None).claims)
+            .collect();
         out.claims.extend(count_claims(base, &per));
     }
     if let Some(col) = sweep_column {
@@ -91,6 +102,15 @@ fn instances(t: &SummaryTable, sweep_column: Option<&str>) -> Vec<SummaryTable> 
             Some(SummaryTable { df })
         })
         .collect()
+}
+
+/// The rows of `planner` in `t` (`None` if it has none).
+fn only(t: &SummaryTable, planner: &str) -> Option<SummaryTable> {
+    let idx: Vec<u32> = t.strs("planner").iter().enumerate().filter(|(_, p)| *p == planner).map(|(r, _)| r as u32).collect();
+    if idx.is_empty() {
+        return None;
+    }
+    t.df.take(&IdxCa::from_vec("idx".into(), idx)).ok().map(|df| SummaryTable { df })
 }
 
 /// The statement of a claim: its text up to the verdict word.
@@ -338,4 +358,41 @@ fn cnmpc_claims(rows: &[Paired]) -> Vec<Claim> {
             )))
         })
         .collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Two instances; CNMPC is cheaper than DNMPC on instance 0 only, DNMPC keeps ξ_pr on both.
+    const SUMMARY: &str = "planner,family,instance,reached,t_final_s,avg_trajectory_cost,avg_joint_plan_cost,avg_step_time_s,min_inter_uav_distance,min_obstacle_distance,rms_formation_error,control_effort,complexity\n\
+dnmpc,paper_layouts,0,true,22.5,1.42,1.42,8e-5,0.55,0.48,0.23,1.8,4913\n\
+cnmpc,paper_layouts,0,true,22.0,1.40,1.39,1e-3,0.60,0.48,0.20,1.7,1e5\n\
+dnmpc,paper_layouts,1,true,23.0,1.45,1.45,9e-5,0.36,0.47,0.25,1.9,4913\n\
+cnmpc,paper_layouts,1,false,40.0,1.50,1.51,1e-3,0.61,0.48,0.21,1.6,1e5\n";
+
+    #[test]
+    fn each_claim_is_counted_over_the_instances_on_the_planner_the_single_flight_flew() {
+        let d = tempfile::tempdir().unwrap();
+        std::fs::write(d.path().join("summary.csv"), SUMMARY).unwrap();
+        let t = SummaryTable::read(&d.path().join("summary.csv")).unwrap();
+        let v = verdict("family_paper_layouts", &t, d.path(), None).expect("a family verdict");
+        let text: Vec<String> = v.claims.iter().map(|c| c.text.clone()).collect();
+        let has = |s: &str| text.iter().any(|c| c.contains(s));
+        assert!(has("[table2] CNMPC cost ≤ DNMPC cost: holds on 1 of 2 instances"), "{text:#?}");
+        // paper_3uav's claims read DNMPC's rows only: both reach, although CNMPC misses on one.
+        assert!(has("[paper_3uav] All UAVs reach their targets: holds on 2 of 2 instances"), "{text:#?}");
+        assert!(has("[table2] Every planner reaches the targets: holds on 1 of 2 instances"), "{text:#?}");
+        // luis_nlp is not in the experiment: its claims have no verdict and are not counted.
+        assert!(!has("luis_nlp has the lowest cost"), "{text:#?}");
+        assert!(v.comparison.contains("| cnmpc |") && v.comparison.contains("| dnmpc |"), "{}", v.comparison);
+    }
+
+    #[test]
+    fn a_summary_without_a_family_gets_no_family_verdict() {
+        let d = tempfile::tempdir().unwrap();
+        std::fs::write(d.path().join("summary.csv"), "planner,reached\ndnmpc,true\n").unwrap();
+        let t = SummaryTable::read(&d.path().join("summary.csv")).unwrap();
+        assert!(verdict("paper_3uav", &t, d.path(), None).is_none());
+    }
 }
