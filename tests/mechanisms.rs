@@ -140,20 +140,7 @@ fn three_merged_shards_equal_the_unsharded_result() {
     assert_eq!(merge(&dirs, &merged).unwrap(), 8);
     let read = |p: PathBuf| ParquetReader::new(std::fs::File::open(p).unwrap()).finish().unwrap();
     // Wall-time columns differ from run to run; everything else must be identical.
-    let timing = [
-        "avg_step_time_s",
-        "median_step_time_s",
-        "max_step_time_s",
-        "p99_step_time_s",
-        "avg_solver_time_s",
-        "median_solver_time_s",
-        "compute_time_s",
-        "solver_time_s",
-        "avg_step_wall_time_s",
-        "p99_step_wall_time_s",
-        "step_wall_time_s",
-        "peak_rss_mib",
-    ];
+    let timing = harness::compare_rows::TIMING_COLUMNS;
     for file in ["summary.parquet", "steps.parquet"] {
         let a = read(whole.join("sh").join(file));
         let b = read(merged.join(file));
