@@ -15,7 +15,7 @@ APT_PACKAGES := coinor-libipopt1v5 python3
 SUDO := $(shell [ "$$(id -u)" -eq 0 ] || echo sudo)
 EXPERIMENTS := $(sort $(wildcard experiments/*.toml))
 
-.PHONY: reproduce test deps build bench clean-results lint test-no-ipopt solver-instances bench-peers
+.PHONY: reproduce reproduce-full test deps build bench clean-results lint test-no-ipopt solver-instances bench-peers
 
 deps:
 	@command -v $(CARGO) >/dev/null || { echo "cargo not found: install Rust (https://rustup.rs)"; exit 1; }
@@ -28,11 +28,21 @@ deps:
 build: deps
 	$(CARGO) build $(RELEASE)
 
+# RESULTS=/tmp/x writes elsewhere. Parallel experiments run one run per CPU, each pinned to its
+# own (harness/src/cpu_pinning.rs). reproduce-full flies every family's `full_instances` (the
+# documented full set; hours on two cores, shardable with --shard / merge).
+RESULTS ?= results
 reproduce: build
 	@set -e; start=$$(date +%s); \
-	for e in $(EXPERIMENTS); do echo "== $$e"; $(BIN) run $$e --out results; done; \
-	$(BIN) report --experiments experiments --results results; \
+	for e in $(EXPERIMENTS); do echo "== $$e"; $(BIN) run $$e --out $(RESULTS); done; \
+	$(BIN) report --experiments experiments --results $(RESULTS); \
 	echo "make reproduce: $$(( $$(date +%s) - start )) s of experiments"
+
+reproduce-full: build
+	@set -e; start=$$(date +%s); \
+	for e in $(EXPERIMENTS); do echo "== $$e (full set)"; $(BIN) run $$e --full --out $(RESULTS); done; \
+	$(BIN) report --experiments experiments --results $(RESULTS); \
+	echo "make reproduce-full: $$(( $$(date +%s) - start )) s of experiments"
 
 test: deps
 	$(CARGO) test $(RELEASE) --workspace

@@ -107,3 +107,33 @@ fn shipped_family_experiments_load() {
         assert!(exp.family.is_some() && !exp.runs.is_empty(), "{name}");
     }
 }
+
+#[test]
+fn a_full_set_run_is_recorded_as_such_and_reported_complete() {
+    let d = tempfile::tempdir().unwrap();
+    let exps = d.path().join("exps");
+    std::fs::create_dir_all(&exps).unwrap();
+    let scen = root().join("experiments/scenarios/paper_3uav.toml");
+    let file = write(
+        &exps,
+        "fam.toml",
+        &format!(
+            "name = \"fam\"\nscenario = \"{}\"\n[family]\nkind = \"antipodal\"\ninstances = 1\nfull_instances = 2\nseed = 4\nuavs = 2\nradius_m = 0.5\n[[planner]]\nkind = \"dnmpc\"\n",
+            scen.display()
+        ),
+    );
+    let results = d.path().join("results");
+    let full = Experiment::load_sized(&file, harness::experiment::Size::Full).unwrap();
+    assert_eq!(full.runs.len(), 2);
+    execute(&full, &ExecuteOptions { out: results.clone(), ..Default::default() }).unwrap();
+    let manifest: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(results.join("fam/manifest.json")).unwrap()).unwrap();
+    assert_eq!(manifest["size"], "full");
+    // Two runs on a machine with two or more CPUs go one per CPU, each worker pinned.
+    let workers = manifest["isolation"]["workers"].as_u64().unwrap();
+    assert_eq!(manifest["isolation"]["pinned_cpus"].as_array().unwrap().len() as u64, if workers > 1 { workers } else { 0 });
+    // The report counts the full set's two runs as the complete experiment, not as a partial
+    // folder of the one-instance set.
+    let text = harness::report::write_report(&exps, &results).unwrap();
+    assert!(!text.contains("Partial results"), "{text}");
+    assert!(text.contains("2 instances of the `antipodal` family"), "{text}");
+}

@@ -60,6 +60,14 @@ enum Command {
         /// when the environment has SWARMBENCH_NO_EXTERNAL=1.
         #[arg(long)]
         no_external: bool,
+        /// Runs in flight at once for a `parallel = true` experiment, each pinned to its own
+        /// CPU (default: one per CPU; 1 runs them one after another).
+        #[arg(long, value_name = "N", value_parser = RangedU64ValueParser::<usize>::new().range(1..=4096))]
+        jobs: Option<usize>,
+        /// The documented full set: a `[family]` with `full_instances` flies that many instances
+        /// instead of `instances` (what `make reproduce` runs is the smaller set).
+        #[arg(long)]
+        full: bool,
     },
     /// Merge shard folders of one experiment into one results folder.
     Merge {
@@ -177,10 +185,11 @@ fn dispatch(cmd: Command) -> Result<()> {
             let tables = crate::compare_rows::compare_folders(&a, &b)?;
             println(&crate::compare_rows::verdict(&a, &b, &tables)?)
         }
-        Command::Run { experiment, out, dump_instances, force, shard, no_external } => {
-            let exp = Experiment::load(&experiment)?;
+        Command::Run { experiment, out, dump_instances, force, shard, no_external, jobs, full } => {
+            let size = if full { crate::experiment::Size::Full } else { crate::experiment::Size::Reproduce };
+            let exp = Experiment::load_sized(&experiment, size)?;
             crate::experiment::refuse_external(&exp, no_external || sim::external::disabled_by_env())?;
-            let opts = ExecuteOptions { out, dump_instances, progress: std::io::stderr().is_terminal(), force, shard };
+            let opts = ExecuteOptions { out, dump_instances, progress: std::io::stderr().is_terminal(), force, shard, jobs };
             let summaries = match execute(&exp, &opts)? {
                 Outcome::Ran(s) => s,
                 Outcome::UpToDate => {

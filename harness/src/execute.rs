@@ -33,6 +33,9 @@ pub struct ExecuteOptions {
     pub force: bool,
     /// Run only this disjoint slice of the experiment's runs, into `shard-I-of-N/`.
     pub shard: Option<Shard>,
+    /// Runs in flight at once for a `parallel = true` experiment (`None`: one per CPU; 1:
+    /// serial). Each is pinned to its own CPU ([`crate::cpu_pinning`]).
+    pub jobs: Option<usize>,
 }
 
 /// What `execute` did.
@@ -125,6 +128,7 @@ fn run_one(
 /// Runs every run of `exp` and writes `out/<name>/`.
 pub fn execute(exp: &Experiment, opts: &ExecuteOptions) -> Result<Outcome> {
     let started = Instant::now();
+    let load_average_at_start = manifest::load_average();
     let dir = match &opts.shard {
         Some(s) => opts.out.join(&exp.name).join(s.folder()),
         None => opts.out.join(&exp.name),
@@ -154,10 +158,16 @@ pub fn execute(exp: &Experiment, opts: &ExecuteOptions) -> Result<Outcome> {
         progress.tick(&spec.label);
         r
     };
-    let results: Vec<Result<(RunRecord, f64)>> = if exp.parallel {
-        selected.par_iter().map(|(k, s)| body((*k, *s))).collect()
+    // Parallel runs go one per CPU, each pinned to its own (crate::cpu_pinning): the timing
+    // columns of two runs never come from one time-sliced core.
+    let pool = if exp.parallel && selected.len() > 1 {
+        crate::cpu_pinning::pinned_pool(opts.jobs).map_err(Error::io("starting the pinned run workers".to_string()))?
     } else {
-        selected.iter().map(|(k, s)| body((*k, *s))).collect()
+        None
+    };
+    let (results, isolation): (Vec<Result<(RunRecord, f64)>>, _) = match pool {
+        Some((pool, isolation)) => (pool.install(|| selected.par_iter().map(|(k, s)| body((*k, *s))).collect()), isolation),
+        None => (selected.iter().map(|(k, s)| body((*k, *s))).collect(), crate::cpu_pinning::Isolation::serial()),
     };
     progress.bar.finish_and_clear();
     let mut runs = Vec::with_capacity(results.len());
@@ -184,6 +194,7 @@ pub fn execute(exp: &Experiment, opts: &ExecuteOptions) -> Result<Outcome> {
         scenario_file: display(&exp.scenario_file),
         scenario_sha256: exp.scenario_sha256.clone(),
         sweep_parameter: exp.sweep.as_ref().map(|s| s.parameter.clone()),
+        size: exp.size,
         command: std::env::args().collect(),
         swarmbench_version: env!("CARGO_PKG_VERSION").into(),
         git_revision,
@@ -194,6 +205,8 @@ pub fn execute(exp: &Experiment, opts: &ExecuteOptions) -> Result<Outcome> {
         date_utc: manifest::now_utc(),
         wall_time_s: started.elapsed().as_secs_f64(),
         parallel_runs: exp.parallel,
+        isolation,
+        load_average_at_start,
         statistics: crate::stats::Settings::default(),
         runs: infos,
     };

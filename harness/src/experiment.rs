@@ -18,6 +18,8 @@
 //! [family]                                # optional: a scenario family on `scenario` as its
 //! kind = "random_transitions"             # base (crate::families); one run per instance
 //! instances = 8                           # (× sweep values × seeds × planners)
+//! full_instances = 64                     # optional: the documented full set, flown by
+//!                                         # `swarmbench run --full` (make reproduce-full)
 //! seed = 0
 //! uavs = 4                                # the kind's own parameters
 //!
@@ -157,6 +159,8 @@ pub struct Experiment {
     /// SHA-256 of the experiment file's bytes.
     pub experiment_sha256: String,
     pub parallel: bool,
+    /// Which set of the file this is: what `make reproduce` runs or the documented full set.
+    pub size: Size,
     /// Whether the records keep predicted horizons and distance lists.
     pub record_predictions: bool,
     /// Whether the results get every UAV's trajectories for a flight stack (`export/`).
@@ -203,6 +207,16 @@ fn cell_of(v: &toml::Value) -> Cell {
     }
 }
 
+/// Which set of an experiment file runs: the one `make reproduce` runs within its time budget,
+/// or the documented full set (`swarmbench run --full`, `make reproduce-full`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Size {
+    #[default]
+    Reproduce,
+    Full,
+}
+
 impl Experiment {
     /// What a planner of this experiment file is built with: paths relative to the file's folder.
     pub fn build_context(file: &Path) -> BuildContext {
@@ -210,10 +224,22 @@ impl Experiment {
     }
 
     /// Reads the experiment file and its scenario, expands the runs and checks every planner
-    /// entry by building it on every run's scenario.
+    /// entry by building it on every run's scenario: the set `make reproduce` runs.
     pub fn load(file: &Path) -> Result<Self, InputError> {
+        Self::load_sized(file, Size::Reproduce)
+    }
+
+    /// [`Experiment::load`] at the given size: `Size::Full` flies a family's `full_instances`
+    /// where the file names them.
+    pub fn load_sized(file: &Path, size: Size) -> Result<Self, InputError> {
         let text = read_file(file)?;
-        let raw: ExperimentFile = from_toml(file, &text)?;
+        let mut raw: ExperimentFile = from_toml(file, &text)?;
+        if size == Size::Full
+            && let Some(family) = raw.family.as_mut()
+            && let Some(full) = family.get(crate::families::FULL_INSTANCES).cloned()
+        {
+            family.insert("instances".into(), full);
+        }
         let bad = |field: String, reason: String| InputError::field(file, FieldError::new(field, reason));
         if raw.name.trim().is_empty() || raw.name.contains(['/', '\\']) || raw.name.starts_with('.') {
             return Err(bad("name".into(), "expected a non-empty name without path separators".into()));
@@ -381,6 +407,7 @@ impl Experiment {
             experiment_sha256: sha256_hex(text.as_bytes()),
             scenario,
             parallel: raw.parallel,
+            size,
             record_predictions: raw.record_predictions,
             export_trajectories: raw.export_trajectories,
             sweep: raw.sweep,
@@ -441,6 +468,35 @@ mod tests {
         let e = write(d.path(), "e.toml", "name = \"sw\"\nscenario = \"s.toml\"\n[sweep]\nparameter = \"scenario.horizon.segments\"\nvalues = [2, 3]\n[[planner]]\nkind = \"dnmpc\"\n");
         let err = Experiment::load(&e).unwrap_err().to_string();
         assert!(err.contains("sweep.values[1]") && err.contains("not divisible"), "{err}");
+    }
+
+    #[test]
+    fn full_flies_the_full_instances_and_the_reproduce_subset_is_part_of_it() {
+        let d = tempfile::tempdir().unwrap();
+        write(d.path(), "s.toml", SCEN);
+        let e = write(d.path(), "e.toml", "name = \"f\"\nscenario = \"s.toml\"\n[family]\nkind = \"paper_layouts\"\ninstances = 4\nfull_instances = 12\nseed = 3\n[[planner]]\nkind = \"dnmpc\"\n");
+        let members = |size| -> Vec<usize> {
+            Experiment::load_sized(&e, size).unwrap().runs.iter().map(|r| r.family.as_ref().unwrap().instance).collect()
+        };
+        let (small, full) = (members(Size::Reproduce), members(Size::Full));
+        assert_eq!((small.len(), full.len()), (4, 12));
+        assert!(small.iter().all(|k| full.contains(k)), "{small:?} not within {full:?}");
+        assert_eq!(Experiment::load_sized(&e, Size::Full).unwrap().size, Size::Full);
+        // Without full_instances, --full flies the same set.
+        let plain = write(
+            d.path(),
+            "p.toml",
+            "name = \"p\"\nscenario = \"s.toml\"\n[family]\nkind = \"paper_layouts\"\ninstances = 4\n[[planner]]\nkind = \"dnmpc\"\n",
+        );
+        assert_eq!(Experiment::load_sized(&plain, Size::Full).unwrap().runs.len(), 4);
+        // A bad full_instances is named.
+        let bad = write(
+            d.path(),
+            "b.toml",
+            "name = \"b\"\nscenario = \"s.toml\"\n[family]\nkind = \"paper_layouts\"\nfull_instances = -1\n[[planner]]\nkind = \"dnmpc\"\n",
+        );
+        let err = Experiment::load(&bad).unwrap_err().to_string();
+        assert!(err.contains("family.full_instances") && err.contains("expected a count"), "{err}");
     }
 
     #[test]

@@ -9,6 +9,7 @@
 
 pub mod cli;
 pub mod compare_rows;
+pub mod cpu_pinning;
 pub mod error;
 pub mod execute;
 pub mod experiment;

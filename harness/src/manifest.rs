@@ -40,6 +40,8 @@ pub struct Manifest {
     pub scenario_file: String,
     pub scenario_sha256: String,
     pub sweep_parameter: Option<String>,
+    /// `reproduce` (what `make reproduce` runs) or `full` (`--full`: a family's full_instances).
+    pub size: crate::experiment::Size,
     pub command: Vec<String>,
     pub swarmbench_version: String,
     pub git_revision: String,
@@ -51,6 +53,10 @@ pub struct Manifest {
     pub wall_time_s: f64,
     /// Whether runs shared the cores (affects timing columns).
     pub parallel_runs: bool,
+    /// How the runs shared the machine: how many at once, pinned to which CPUs.
+    pub isolation: crate::cpu_pinning::Isolation,
+    /// /proc/loadavg (1, 5, 15 min) when the experiment started: what else was running.
+    pub load_average_at_start: Option<[f64; 3]>,
     /// Settings of outcomes.csv and paired.csv (intervals, bootstrap seed, Wilcoxon method,
     /// the outcome's collision tolerance).
     pub statistics: crate::stats::Settings,
@@ -63,6 +69,13 @@ pub fn cpu_model() -> String {
         .ok()
         .and_then(|s| s.lines().find(|l| l.starts_with("model name")).and_then(|l| l.split(':').nth(1)).map(|s| s.trim().to_string()))
         .unwrap_or_else(|| "unknown".into())
+}
+
+/// The 1, 5 and 15-minute load averages of /proc/loadavg (`None` where there is none).
+pub fn load_average() -> Option<[f64; 3]> {
+    let text = std::fs::read_to_string("/proc/loadavg").ok()?;
+    let v: Vec<f64> = text.split_whitespace().take(3).filter_map(|x| x.parse().ok()).collect();
+    (v.len() == 3).then(|| [v[0], v[1], v[2]])
 }
 
 pub fn machine() -> Machine {

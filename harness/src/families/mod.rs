@@ -10,6 +10,9 @@
 //! [family]
 //! kind = "random_transitions"             # one of [`KINDS`]
 //! instances = 8                           # or "all" for a finite family (paper_layouts)
+//! full_instances = 32                     # optional: the documented full set, flown instead
+//!                                         # by `swarmbench run --full`; a seeded subset of a
+//!                                         # finite family is the start of the full one's order
 //! seed = 0                                # instance k draws from ChaCha8(seed), stream k
 //! uavs = 4                                # the kind's own parameters (see its module)
 //! ```
@@ -50,7 +53,11 @@ pub use draw::{problems, MAX_DRAWS};
 pub const KINDS: [&str; 5] = ["paper_layouts", "perturbed", "antipodal", "random_transitions", "forest"];
 
 /// Keys of `[family]` that are not the kind's own parameters.
-const COMMON_KEYS: [&str; 3] = ["kind", "instances", "seed"];
+const COMMON_KEYS: [&str; 4] = ["kind", "instances", "seed", FULL_INSTANCES];
+
+/// The `[family]` key naming the size of the documented full set (`swarmbench run --full`),
+/// where `instances` is what `make reproduce` flies.
+pub const FULL_INSTANCES: &str = "full_instances";
 
 /// How many instances an experiment takes from its family.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -151,12 +158,14 @@ impl FamilySpec {
             Some(v) => return Err(bad("family.kind", format!("expected one of {}, got {v}", KINDS.join(", ")))),
             None => return Err(bad("family.kind", format!("missing; expected one of {}", KINDS.join(", ")))),
         };
-        let instances = match t.get("instances") {
-            None => Instances::All,
-            Some(toml::Value::String(s)) if s == "all" => Instances::All,
-            Some(toml::Value::Integer(n)) if *n >= 1 && *n <= 1_000_000 => Instances::Count(*n as usize),
-            Some(v) => return Err(bad("family.instances", format!("expected a count in 1..=1000000 or \"all\", got {v}"))),
+        let count = |key: &str| match t.get(key) {
+            None => Ok(Instances::All),
+            Some(toml::Value::String(s)) if s == "all" => Ok(Instances::All),
+            Some(toml::Value::Integer(n)) if *n >= 1 && *n <= 1_000_000 => Ok(Instances::Count(*n as usize)),
+            Some(v) => Err(bad(&format!("family.{key}"), format!("expected a count in 1..=1000000 or \"all\", got {v}"))),
         };
+        count(FULL_INSTANCES)?;
+        let instances = count("instances")?;
         let seed = match t.get("seed") {
             None => 0,
             Some(toml::Value::Integer(s)) if *s >= 0 => *s as u64,

@@ -22,6 +22,23 @@ pub struct Verdict {
 pub struct Claim {
     pub text: String,
     pub holds: Option<bool>,
+    /// The number the claim's verdict rests on (a ratio, a distance), so that a family
+    /// verdict can give its median over the instances with an interval.
+    pub measure: Option<Measure>,
+}
+
+/// The quantity behind a claim: what it is and its value on this flight.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Measure {
+    pub name: &'static str,
+    pub value: f64,
+}
+
+impl Claim {
+    /// The claim with the number its verdict rests on.
+    pub fn measured(self, name: &'static str, value: f64) -> Self {
+        Self { measure: Some(Measure { name, value }), ..self }
+    }
 }
 
 impl std::fmt::Display for Claim {
@@ -32,7 +49,7 @@ impl std::fmt::Display for Claim {
 
 /// A checkable claim: `text` gets "yes" or "no" for `cond`.
 pub fn holds(cond: bool, text: impl FnOnce(&str) -> String) -> Claim {
-    Claim { text: text(yes(cond)), holds: Some(cond) }
+    Claim { text: text(yes(cond)), holds: Some(cond), measure: None }
 }
 
 /// `c`, but with no verdict unless every value it rests on was measured (a planner absent from
@@ -47,7 +64,7 @@ pub fn known(values: &[f64], c: Claim) -> Claim {
 
 /// A sentence that reports numbers without a verdict.
 pub fn note(text: String) -> Claim {
-    Claim { text, holds: None }
+    Claim { text, holds: None, measure: None }
 }
 
 /// The verdict for experiment `name`; `others` gives access to other experiments' summaries.
@@ -77,6 +94,14 @@ fn row_table(rows: &[(&str, String, String)]) -> String {
     s
 }
 
+/// The last value of a sweep over the first (NaN for fewer than two).
+fn last_over_first(v: &[f64]) -> f64 {
+    match v {
+        [a, .., b] => b / a,
+        _ => f64::NAN,
+    }
+}
+
 fn first(t: &SummaryTable, col: &str) -> f64 {
     t.f64s(col).first().copied().unwrap_or(f64::NAN)
 }
@@ -100,23 +125,27 @@ fn paper_3uav(t: &SummaryTable) -> Verdict {
         paper: "Figs. 3–7: the swarm avoids all obstacles, keeps ξ_pr, reaches the targets in formation; min obstacle 0.5, min inter-UAV 0.51, RMS formation error 0.2292, control effort 1.27, average trajectory cost 1.5411.".into(),
         comparison,
         claims: vec![
-            holds(all_reached(t), |y| format!("All UAVs reach their targets: {} (t = {} s).", y, fmt_num(g("t_final_s")))),
+            holds(all_reached(t), |y| format!("All UAVs reach their targets: {} (t = {} s).", y, fmt_num(g("t_final_s"))))
+                .measured("t_final (s)", g("t_final_s")),
             holds(g("min_inter_uav_distance") >= 0.35, |y| format!(
                 "Inter-UAV separation ≥ ξ_pr = 0.35 throughout: {} (min {}).",
                 y,
                 fmt_num(g("min_inter_uav_distance"))
-            )),
+            ))
+            .measured("min inter-UAV distance (m)", g("min_inter_uav_distance")),
             holds(g("min_obstacle_distance") >= 0.5, |y| format!(
                 "Obstacle safety radius 0.5 kept: {} (min {}; the soft penalty lets UAVs graze it, ERRATA expects 0.47–0.49).",
                 y,
                 fmt_num(g("min_obstacle_distance"))
-            )),
+            ))
+            .measured("min obstacle distance (m)", g("min_obstacle_distance")),
             holds((g("avg_trajectory_cost") / 1.5411 - 1.0).abs() <= 0.1, |y| format!(
                 "Average trajectory cost within 10 % of the paper's 1.5411: {} ({}, {:+.1} %).",
                 y,
                 fmt_num(g("avg_trajectory_cost")),
                 100.0 * (g("avg_trajectory_cost") / 1.5411 - 1.0)
-            )),
+            ))
+            .measured("cost ÷ 1.5411", g("avg_trajectory_cost") / 1.5411),
         ],
     }
 }
@@ -126,25 +155,30 @@ fn sweep_m(t: &SummaryTable) -> Verdict {
     let avg = t.f64s("avg_trajectory_cost");
     let acc = t.f64s("accumulated_trajectory_cost");
     let time = t.f64s("avg_step_time_s");
-    let saturates = acc.len() >= 4 && {
-        // Improvement from the 4th value on is under a third of the improvement before it.
+    // Saturation: the improvement from M = 4 on is under a third of the improvement before it.
+    let (saturates, improvement_after) = if acc.len() >= 4 {
         let k = m.iter().position(|x| *x >= 4.0).unwrap_or(2);
         let before = acc[0] - acc[k];
         let after = acc[k] - acc[acc.len() - 1];
-        before > 0.0 && after < before / 3.0
+        (before > 0.0 && after < before / 3.0, after / before)
+    } else {
+        (false, f64::NAN)
     };
     Verdict {
         paper: "Fig. 8: increasing M reduces the average trajectory cost, with the improvement saturating; the average computation time increases with M.".into(),
         comparison: String::new(),
         claims: vec![
-            holds(non_decreasing(&time, 0.05), |y| format!("Average computation time increases with M: {} (M = {} → {} s).", y, list(&m), list(&time))),
-            holds(non_increasing(&acc, 0.01), |y| format!("Accumulated trajectory cost Σ_k J·Δ falls with M: {} ({}).", y, list(&acc))),
-            holds(saturates, |y| format!("… and saturates after M ≈ 4: {}.", y)),
+            holds(non_decreasing(&time, 0.05), |y| format!("Average computation time increases with M: {} (M = {} → {} s).", y, list(&m), list(&time)))
+                .measured("time at the last M ÷ at the first", last_over_first(&time)),
+            holds(non_increasing(&acc, 0.01), |y| format!("Accumulated trajectory cost Σ_k J·Δ falls with M: {} ({}).", y, list(&acc)))
+                .measured("accumulated cost at the last M ÷ at the first", last_over_first(&acc)),
+            holds(saturates, |y| format!("… and saturates after M ≈ 4: {}.", y)).measured("improvement after M = 4 ÷ before", improvement_after),
             holds(non_increasing(&avg, 0.01), |y| format!(
                 "Mean per-step trajectory cost falls with M: {} ({}) — as the ERRATA predict, finer M flies faster, so fewer cheap steps near the targets are averaged.",
                 y,
                 list(&avg)
-            )),
+            ))
+            .measured("mean cost at the last M ÷ at the first", last_over_first(&avg)),
         ],
     }
 }
@@ -158,8 +192,10 @@ fn sweep_beta2(t: &SummaryTable) -> Verdict {
             .into(),
         comparison: String::new(),
         claims: vec![
-            holds(non_increasing(&jf, 0.0), |y| format!("J_form falls monotonically with β2: {} (β2 = {} → {}).", y, list(&b), list(&jf))),
-            holds(non_decreasing(&jt, 0.0), |y| format!("J_tgt rises with β2: {} ({}).", y, list(&jt))),
+            holds(non_increasing(&jf, 0.0), |y| format!("J_form falls monotonically with β2: {} (β2 = {} → {}).", y, list(&b), list(&jf)))
+                .measured("J_form at the last β2 ÷ at the first", last_over_first(&jf)),
+            holds(non_decreasing(&jt, 0.0), |y| format!("J_tgt rises with β2: {} ({}).", y, list(&jt)))
+                .measured("J_tgt at the last β2 ÷ at the first", last_over_first(&jt)),
         ],
     }
 }
@@ -179,13 +215,15 @@ fn disturbance(t: &SummaryTable) -> Verdict {
         paper: "Fig. 10: under sinusoidal (amplitude 1e-2) and Gaussian (variance 1e-6, ±3e-5) disturbances the trajectory costs still decrease and the formation errors converge close to zero.".into(),
         comparison: String::new(),
         claims: vec![
-            holds(all_reached(t), |y| format!("Every disturbed run reaches the targets: {}.", y)),
+            holds(all_reached(t), |y| format!("Every disturbed run reaches the targets: {}.", y))
+                .measured("min inter-UAV distance (m)", t.f64s("min_inter_uav_distance").into_iter().fold(f64::INFINITY, f64::min)),
             holds(worst <= 0.05, |y| format!(
                 "Average trajectory cost within 5 % of the undisturbed run: {} (largest change {:.2} %; {}).",
                 y,
                 100.0 * worst,
                 runs.iter().map(|(k, v)| format!("{k} {}", fmt_num(*v))).collect::<Vec<_>>().join(", ")
-            )),
+            ))
+            .measured("largest cost change (%)", 100.0 * worst),
             note(format!("RMS formation errors: {}.", list(&rms))),
         ],
     }
@@ -218,9 +256,12 @@ fn comm_delay(t: &SummaryTable) -> Verdict {
         paper: "Figs. 13–14: with delays the UAVs still keep the constraints and reach the targets; the manoeuvre takes longer (10 ms delay) and the average trajectory cost grows with d_c.".into(),
         comparison: String::new(),
         claims: vec![
-            holds(all_reached(t) && t.f64s("min_inter_uav_distance").iter().all(|x| *x >= 0.35), |y| format!("All delayed runs reach the targets within ξ_pr: {}.", y)),
-            holds(longer, |y| format!("The 10 ms run takes longer than the delay-free one: {} ({} s vs {} s).", y, i10.map(|i| fmt_num(tf[i])).unwrap_or_default(), fmt_num(tf[0]))),
-            holds(non_decreasing(&c, 0.0), |y| format!("Average trajectory cost grows with d_c: {} (d_c = {} s → {}).", y, list(&d), list(&c))),
+            holds(all_reached(t) && t.f64s("min_inter_uav_distance").iter().all(|x| *x >= 0.35), |y| format!("All delayed runs reach the targets within ξ_pr: {}.", y))
+                .measured("min inter-UAV distance over the delays (m)", t.f64s("min_inter_uav_distance").into_iter().fold(f64::INFINITY, f64::min)),
+            holds(longer, |y| format!("The 10 ms run takes longer than the delay-free one: {} ({} s vs {} s).", y, i10.map(|i| fmt_num(tf[i])).unwrap_or_default(), fmt_num(tf[0])))
+                .measured("t_final at 10 ms ÷ delay-free", i10.map_or(f64::NAN, |i| tf[i] / tf[0])),
+            holds(non_decreasing(&c, 0.0), |y| format!("Average trajectory cost grows with d_c: {} (d_c = {} s → {}).", y, list(&d), list(&c)))
+                .measured("cost at the largest d_c ÷ delay-free", last_over_first(&c)),
         ],
     }
 }
@@ -297,21 +338,27 @@ fn table2(t: &SummaryTable) -> Verdict {
         paper: "Table 2: DNMPC 1.5411 / 0.0441 s, CNMPC 1.4926 / 0.3761 s, NMPC [22] 1.2198 / 0.4470 s (average trajectory cost / average computation time).".into(),
         comparison: s,
         claims: vec![
-            known(&[cn_cost, dn_cost], holds(cn_cost <= dn_cost, |y| format!("CNMPC cost ≤ DNMPC cost: {} ({} vs {}).", y, fmt_num(cn_cost), fmt_num(dn_cost)))),
+            known(&[cn_cost, dn_cost], holds(cn_cost <= dn_cost, |y| format!("CNMPC cost ≤ DNMPC cost: {} ({} vs {}).", y, fmt_num(cn_cost), fmt_num(dn_cost))))
+                .measured("CNMPC ÷ DNMPC cost", cn_cost / dn_cost),
             known(&[cn_joint, dn_joint], holds(cn_joint <= dn_joint, |y| format!(
                 "CNMPC cost ≤ DNMPC cost on the committed joint plan (avg_joint_plan_cost, what CNMPC optimizes): {} ({} vs {}).",
                 y,
                 fmt_num(cn_joint),
                 fmt_num(dn_joint)
-            ))),
-            known(&[speedup("cnmpc")], holds(speedup("cnmpc") >= 5.0, |y| format!("DNMPC (native) at least 5× faster per step than CNMPC: {} ({:.1}×).", y, speedup("cnmpc")))),
-            known(&[speedup("luis_nlp")], holds(speedup("luis_nlp") >= 5.0, |y| format!("DNMPC (native) at least 5× faster per step than luis_nlp: {} ({:.1}×).", y, speedup("luis_nlp")))),
+            )))
+            .measured("CNMPC ÷ DNMPC joint-plan cost", cn_joint / dn_joint),
+            known(&[speedup("cnmpc")], holds(speedup("cnmpc") >= 5.0, |y| format!("DNMPC (native) at least 5× faster per step than CNMPC: {} ({:.1}×).", y, speedup("cnmpc"))))
+                .measured("CNMPC ÷ DNMPC mean step time", speedup("cnmpc")),
+            known(&[speedup("luis_nlp")], holds(speedup("luis_nlp") >= 5.0, |y| format!("DNMPC (native) at least 5× faster per step than luis_nlp: {} ({:.1}×).", y, speedup("luis_nlp"))))
+                .measured("luis_nlp ÷ DNMPC mean step time", speedup("luis_nlp")),
             known(&[luis_cost, cn_cost, dn_cost], holds(luis_cost <= cn_cost.min(dn_cost), |y| format!(
                 "luis_nlp has the lowest cost of the three NMPC methods (paper: 1.2198): {} ({}).",
                 y,
                 fmt_num(luis_cost)
-            ))),
-            holds(all_reached(t), |y| format!("Every planner reaches the targets: {}.", y)),
+            )))
+            .measured("luis_nlp cost ÷ the lower of CNMPC, DNMPC", luis_cost / cn_cost.min(dn_cost)),
+            holds(all_reached(t), |y| format!("Every planner reaches the targets: {}.", y))
+                .measured("share of planners reaching", t.strs("reached").iter().filter(|r| *r == "true").count() as f64 / t.height().max(1) as f64),
         ],
     }
 }
@@ -334,13 +381,15 @@ fn hybrid_astar(t: &SummaryTable) -> Verdict {
                 y,
                 fmt_num(g("hybrid_astar", "avg_step_time_s")),
                 fmt_num(g("dnmpc", "avg_step_time_s"))
-            )),
+            ))
+            .measured("Hybrid A* ÷ DNMPC mean step time", g("hybrid_astar", "avg_step_time_s") / g("dnmpc", "avg_step_time_s")),
             holds(g("dnmpc", "avg_planar_trajectory_cost") < g("hybrid_astar", "avg_planar_trajectory_cost"), |y| format!(
                 "DNMPC's planar trajectory cost lower: {} ({} vs {}).",
                 y,
                 fmt_num(g("dnmpc", "avg_planar_trajectory_cost")),
                 fmt_num(g("hybrid_astar", "avg_planar_trajectory_cost"))
-            )),
+            ))
+            .measured("DNMPC ÷ Hybrid A* planar cost", g("dnmpc", "avg_planar_trajectory_cost") / g("hybrid_astar", "avg_planar_trajectory_cost")),
             holds(["dnmpc", "hybrid_astar"].iter().all(|l| g(l, "min_obstacle_distance") >= 0.47 && g(l, "min_inter_uav_distance") >= 0.35), |y| format!(
                 "Both collision-free (obstacle radius 0.5 − 0.03, ξ_pr): {}.",
                 y

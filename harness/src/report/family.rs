@@ -10,6 +10,7 @@
 use super::claims::{self, note, Claim, Verdict};
 use super::data::SummaryTable;
 use crate::stats::bootstrap::median_interval;
+use crate::stats::wilson::wilson_interval;
 use crate::stats::Settings;
 use crate::tables::fmt_num;
 use polars::prelude::*;
@@ -27,6 +28,8 @@ const BASES: &[(&str, &[Base], &[&str])] = &[
     ("family_sweep_m", &[("sweep_m", Some("dnmpc"))], &["accumulated_trajectory_cost", "avg_step_time_s"]),
     ("family_sweep_beta2", &[("sweep_beta2", Some("dnmpc"))], &["j_form", "j_tgt"]),
     ("family_comm_delay", &[("comm_delay", Some("dnmpc"))], &["avg_trajectory_cost", "t_final_s"]),
+    ("family_disturbance", &[("disturbance", Some("dnmpc"))], &[]),
+    ("family_hybrid_astar", &[("hybrid_astar_planar", None)], &[]),
 ];
 
 /// The metrics of the Table-2 style distribution table: (column, heading).
@@ -69,7 +72,7 @@ pub fn verdict(name: &str, t: &SummaryTable, dir: &Path, sweep_column: Option<&s
             })
             .map(|sub| claims::verdict(base, &sub, &|_| None).claims)
             .collect();
-        out.claims.extend(count_claims(base, &per));
+        out.claims.extend(count_claims(base, &per, &settings));
     }
     if let Some(col) = sweep_column {
         for c in ratios {
@@ -118,20 +121,39 @@ fn statement(text: &str) -> &str {
     [": yes", ": no"].iter().filter_map(|w| text.find(w)).min().map_or(text, |k| &text[..k])
 }
 
-/// "holds on k of n instances" for every checkable claim of `base`.
-fn count_claims(base: &str, per: &[Vec<Claim>]) -> Vec<Claim> {
+/// "holds on k of n instances (rate [Wilson interval])" for every checkable claim of `base`,
+/// and the median over the instances of the number the claim rests on, with its bootstrap
+/// interval.
+fn count_claims(base: &str, per: &[Vec<Claim>], s: &Settings) -> Vec<Claim> {
     let len = per.iter().map(Vec::len).max().unwrap_or(0);
     (0..len)
         .filter_map(|j| {
             let flags: Vec<bool> = per.iter().filter_map(|c| c.get(j).and_then(|c| c.holds)).collect();
-            let text = per.iter().find_map(|c| c.get(j))?.text.clone();
+            let first = per.iter().find_map(|c| c.get(j))?;
             (!flags.is_empty()).then(|| {
                 let k = flags.iter().filter(|f| **f).count();
                 let not = per.len() - flags.len();
+                let (lo, hi) = wilson_interval(k as u64, flags.len() as u64, s.confidence);
+                let measure = first.measure.as_ref().map(|m| {
+                    let v: Vec<f64> = per
+                        .iter()
+                        .filter_map(|c| c.get(j).and_then(|c| c.measure.as_ref()).map(|m| m.value))
+                        .filter(|v| v.is_finite())
+                        .collect();
+                    if v.is_empty() {
+                        return format!("; {}: not measured", m.name);
+                    }
+                    let (med, mlo, mhi) = median_interval(&v, s.bootstrap_resamples, s.confidence, s.bootstrap_seed);
+                    format!("; median {} {} [{}, {}] over {}", m.name, fmt_num(med), fmt_num(mlo), fmt_num(mhi), v.len())
+                });
                 note(format!(
-                    "[{base}] {}: holds on {k} of {} instances{}.",
-                    statement(&text),
+                    "[{base}] {}: holds on {k} of {} instances ({} % [{}, {}]){}{}.",
+                    statement(&first.text),
                     flags.len(),
+                    fmt_num(100.0 * k as f64 / flags.len() as f64),
+                    fmt_num(100.0 * lo),
+                    fmt_num(100.0 * hi),
+                    measure.unwrap_or_default(),
                     if not > 0 { format!(" ({not} could not be evaluated)") } else { String::new() }
                 ))
             })
@@ -380,6 +402,12 @@ cnmpc,paper_layouts,1,false,40.0,1.50,1.51,1e-3,0.61,0.48,0.21,1.6,1e5\n";
         let text: Vec<String> = v.claims.iter().map(|c| c.text.clone()).collect();
         let has = |s: &str| text.iter().any(|c| c.contains(s));
         assert!(has("[table2] CNMPC cost ≤ DNMPC cost: holds on 1 of 2 instances"), "{text:#?}");
+        // The rate carries its Wilson interval, the claim's number its median over instances.
+        let (lo, hi) = wilson_interval(1, 2, 0.95);
+        assert!(has(&format!("holds on 1 of 2 instances (50 % [{}, {}])", fmt_num(100.0 * lo), fmt_num(100.0 * hi))), "{text:#?}");
+        let median = (1.40 / 1.42 + 1.50 / 1.45) / 2.0;
+        assert!(has(&format!("; median CNMPC ÷ DNMPC cost {} [", fmt_num(median))), "{text:#?}");
+        assert!(has("] over 2."), "{text:#?}");
         // paper_3uav's claims read DNMPC's rows only: both reach, although CNMPC misses on one.
         assert!(has("[paper_3uav] All UAVs reach their targets: holds on 2 of 2 instances"), "{text:#?}");
         assert!(has("[table2] Every planner reaches the targets: holds on 1 of 2 instances"), "{text:#?}");

@@ -57,13 +57,34 @@ fn completeness(dir: &Path, expected_runs: Option<usize>) -> Completeness {
     }
 }
 
+/// The `size` a results folder's manifest records (`reproduce` where it records none).
+fn results_size(dir: &Path) -> crate::experiment::Size {
+    let full = std::fs::read_to_string(dir.join("manifest.json"))
+        .ok()
+        .and_then(|t| serde_json::from_str::<serde_json::Value>(&t).ok())
+        .is_some_and(|m| m.get("size").and_then(|s| s.as_str()) == Some("full"));
+    if full {
+        crate::experiment::Size::Full
+    } else {
+        crate::experiment::Size::Reproduce
+    }
+}
+
 /// Writes `results/REPORT.md` (and the per-experiment comparison files); returns its text.
 pub fn write_report(experiments_dir: &Path, results_dir: &Path) -> Result<String> {
     let mut exps: Vec<Experiment> = std::fs::read_dir(experiments_dir)
         .map_err(Error::io(format!("reading {}", experiments_dir.display())))?
         .filter_map(|e| e.ok().map(|e| e.path()))
         .filter(|p| p.extension().is_some_and(|x| x == "toml"))
-        .map(|p| Experiment::load(&p).map_err(Error::from))
+        .map(|p| {
+            // The set the results were flown at (`--full` or not) decides how many runs make them complete.
+            let e = Experiment::load(&p)?;
+            match results_size(&results_dir.join(&e.name)) {
+                crate::experiment::Size::Full => Experiment::load_sized(&p, crate::experiment::Size::Full),
+                crate::experiment::Size::Reproduce => Ok(e),
+            }
+            .map_err(Error::from)
+        })
         .collect::<Result<_>>()?;
     let rank = |n: &str| ORDER.iter().position(|o| *o == n).unwrap_or(ORDER.len());
     exps.sort_by(|a, b| (rank(&a.name), &a.name).cmp(&(rank(&b.name), &b.name)));

@@ -24,9 +24,7 @@ pub mod stats;
 
 /// The 1-, 5- and 15-minute load averages (timings on a shared machine need them).
 pub fn load_average() -> String {
-    std::fs::read_to_string("/proc/loadavg")
-        .map(|s| s.split_whitespace().take(3).collect::<Vec<_>>().join(" "))
-        .unwrap_or_else(|_| "unknown".into())
+    crate::manifest::load_average().map_or_else(|| "unknown".into(), |l| l.map(|x| format!("{x:.2}")).join(" "))
 }
 
 /// What produced an output folder: the fields every results manifest carries.
