@@ -20,6 +20,47 @@
 //! `planners/tests/open_agreement.rs` evaluates the native rule's projected gradient at
 //! both backends' results.
 //!
+//! # Known limitation on this NLP: the closed-loop paper flight cuts into an obstacle
+//!
+//! Flown on the paper scenario, DNMPC with this backend comes within 0.240 m of an obstacle
+//! axis of safety radius 0.5 (native: 0.477; both reach the targets, no failed solve). This
+//! is a property of PANOC as OpEn 0.12 implements it, at its authors' defaults, on the exact-
+//! penalty NLP (23) — not of this wrapper: PANOC sees the very objective and gradient native
+//! minimises (same closures; the gradient matches central differences in the search
+//! coordinates), the same warm start, the same box, and reports `Converged`.
+//!
+//! Mechanism. PANOC's step is γ = 0.95/L, L its Lipschitz estimate of ∇f, which only grows
+//! within a run (doubled, ≤ 10 times an iteration, up to 1e9). Where an exact penalty is
+//! active — velocity or inter-UAV, weight ω^(−α) ≈ 6e8 at ω ≈ 1.4e-6 — the curvature is ~1e7;
+//! a step away it is ~10. A run that starts in, or steps into, that region keeps γ ≈ 1e-7, and
+//! ‖γ·FPR‖ < 1e-5 is then met with gradients of up to ~1e-5·L ≈ 100 in the soft directions,
+//! where the obstacle repulsion lives. In closed loop it feeds itself: PANOC's plans leave v
+//! just above v_max (it stops before resolving that penalty), so the next warm start starts
+//! in the stiff region. On the instance of step 85, UAV 3 (`planners/tests/open_stall.rs`):
+//! the warm start overshoots v_max by 4e-4 (largest curvature > 1e6); PANOC stops after 2
+//! iterations, 4e-4 from the start, at objective 15.21 where native (braking and sidestepping
+//! at the box corner) reaches 3.90; at PANOC's point ∂f/∂σ_x = −19 (the obstacle's push),
+//! the unit-step projected gradient is 0.5 (native stops at ≤ 1e-9) and the local curvature
+//! 14, so its γ came from the start. From the same warm starts of the OpEn flight, PANOC ends
+//! above native by > 1 % on 216 of 1686 solves, up to 4.1× on steps 75–120 where UAV 3 flies
+//! into the obstacle at (−1, −1.45) (`sim/tests/open_flight.rs`); from native's flight, on 63
+//! of 1689 (the 33 warm-started instances of `tests/data/paper_3uav_instances`, dumped from a
+//! native flight, agree within 2.5e-4). Because PANOC returns the half step with the smallest ‖γ·FPR‖, not the lowest
+//! cost, it can even end `Converged` above its own start (native flight, step 265, UAV 2:
+//! 1.359 from 0.729). The same happens in the ln ω coordinate: on 9 solves of the OpEn flight
+//! (steps 57–215) PANOC ends `Converged` with ω ≈ 0.01–0.03 (δω³ up to 2.7e3, up to 1e3×
+//! native's objective), a penalty weight ω^(−α) of a few hundred instead of ~1e9.
+//!
+//! What does not help, measured on that instance (native 3.90): tolerance 1e-9 with 1000
+//! iterations 15.15 (only 10 000 iterations at 1e-12 reach 4.01); ln-ω off 15.21; L-BFGS
+//! memory 20 15.21; 3 restarts (re-estimating L) 11.27 at the 500-iteration cap. OpEn's AKKT tolerance
+//! (`with_akkt_tolerance`) is an additional exit condition, γ-scaled as well, so it can only
+//! lengthen such crawling runs. The ln-ω search is not the cause of the cut (ω is left where the warm
+//! start put it, 1.43e-6 instead of native's 1e-6: the penalty weight is 1.7× lower, but the
+//! obstacle term has no ω). OpEn's own route for constraints is its augmented-Lagrangian /
+//! penalty outer loop with a growing penalty, a different formulation from eq. (23); not
+//! done here. So the defaults stay OpEn's, and the benchmark reports the flight as it is.
+//!
 //! Allocation: nothing is allocated per solve except one vector of `dim` floats inside
 //! OpEn (its Lipschitz estimator's workspace, made at each solve's start); the rest lives in
 //! [`Panoc`] (`planners/tests/open_agreement.rs` counts it).

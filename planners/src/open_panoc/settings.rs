@@ -15,6 +15,11 @@ pub struct OpenSettings {
     /// running Lipschitz estimate of ∇f) is below this. Note the units: this is a step in the
     /// search variables, not a gradient norm (see [`super::Panoc`] for how it compares with
     /// the native backend's rule).
+    ///
+    /// In gradient units this is ‖projected gradient‖ < `tolerance`·L/0.95, and L only grows
+    /// within a run: after the run has touched an active exact penalty (L ~ 1e7) the rule
+    /// accepts gradients of ~100 — why the closed-loop OpEn flight cuts into an obstacle
+    /// (see [`super::Panoc`]'s module doc). Tightening it makes PANOC crawl instead.
     pub tolerance: f64,
     /// PANOC iterations of one run before giving up (`Outcome::MaxIterations`; each restart
     /// is a run).
