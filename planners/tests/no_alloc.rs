@@ -4,14 +4,11 @@
 //! point are built before counting). Its own test binary, so no other test's allocations are
 //! counted; the one test runs its solves on one thread.
 
-use planners::nlp::solve::{cold_start, UavNlp};
-use planners::nlp::{Instance, Workspace};
-use planners::solver::{Backend, Native, Settings};
-use std::path::Path;
+use planners::solver::{Native, Settings};
 
 #[path = "common/counting_alloc.rs"]
 mod counting_alloc;
-use counting_alloc::{allocations, Counting};
+use counting_alloc::{allocations, solve_allocations_on_paper_instances, Counting};
 
 #[global_allocator]
 static GLOBAL: Counting = Counting;
@@ -26,28 +23,10 @@ fn counter_sees_allocations() {
 
 #[test]
 fn native_solve_allocates_nothing_on_the_paper_instances() {
-    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/paper_3uav_instances");
-    let mut files: Vec<_> = std::fs::read_dir(&dir).unwrap().map(|e| e.unwrap().path()).collect();
-    files.sort();
-    assert_eq!(files.len(), 36);
-    let mut bad = Vec::new();
-    for f in &files {
-        let inst = Instance::load(f).unwrap();
-        let mut ws = Workspace::for_instance(&inst);
-        let mut backend = Native::new(inst.params.dim(), Settings::default());
-        let start = inst.warm_start.clone().unwrap_or_else(|| cold_start(&inst));
-        let mut x = start.clone();
-        // Warm-up solve (nothing should allocate here either, but it is not counted).
-        backend.solve(&mut UavNlp { inst: &inst, ws: &mut ws }, &mut x);
-        x.copy_from_slice(&start);
-        let mut nlp = UavNlp { inst: &inst, ws: &mut ws };
-        let mut report = None;
-        let n = allocations(|| report = Some(backend.solve(&mut nlp, &mut x)));
-        let report = report.unwrap();
-        assert!(report.evaluations > 0);
-        if n != 0 {
-            bad.push(format!("{}: {n} allocations", f.display()));
-        }
-    }
+    let bad: Vec<String> = solve_allocations_on_paper_instances(|inst| Native::new(inst.params.dim(), Settings::default()))
+        .into_iter()
+        .filter(|(_, n)| *n != 0)
+        .map(|(f, n)| format!("{}: {n} allocations", f.display()))
+        .collect();
     assert!(bad.is_empty(), "{}", bad.join("\n"));
 }

@@ -49,3 +49,35 @@ pub fn allocations(f: impl FnOnce()) -> u64 {
     ON.with(|on| on.set(false));
     COUNT.with(|c| c.get())
 }
+
+/// For each of the 36 checked-in paper instances: the allocations of one `backend.solve` from
+/// the instance's start after a warm-up solve from the same start (instance, workspace,
+/// backend and start are built before counting); `(file, allocations)` per instance, each
+/// solve having evaluated the objective at least once.
+pub fn solve_allocations_on_paper_instances<B: planners::solver::Backend>(
+    make: impl Fn(&planners::nlp::Instance) -> B,
+) -> Vec<(std::path::PathBuf, u64)> {
+    use planners::nlp::solve::{cold_start, UavNlp};
+    use planners::nlp::{Instance, Workspace};
+    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/paper_3uav_instances");
+    let mut files: Vec<_> = std::fs::read_dir(&dir).unwrap().map(|e| e.unwrap().path()).collect();
+    files.sort();
+    assert_eq!(files.len(), 36);
+    files
+        .into_iter()
+        .map(|f| {
+            let inst = Instance::load(&f).unwrap();
+            let mut ws = Workspace::for_instance(&inst);
+            let mut backend = make(&inst);
+            let start = inst.warm_start.clone().unwrap_or_else(|| cold_start(&inst));
+            let mut x = start.clone();
+            backend.solve(&mut UavNlp { inst: &inst, ws: &mut ws }, &mut x);
+            x.copy_from_slice(&start);
+            let mut nlp = UavNlp { inst: &inst, ws: &mut ws };
+            let mut report = None;
+            let n = allocations(|| report = Some(backend.solve(&mut nlp, &mut x)));
+            assert!(report.unwrap().evaluations > 0, "{}: no evaluation", f.display());
+            (f, n)
+        })
+        .collect()
+}
