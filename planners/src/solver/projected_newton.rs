@@ -1,5 +1,7 @@
 //! A projected Newton method for min f(y) subject to l ≤ y ≤ u (Bertsekas, SIAM J. Control
-//! Optim. 20(2), 1982), with a Levenberg–Marquardt safeguard and a projected Armijo search.
+//! Optim. 20(2), 1982), with a Levenberg–Marquardt safeguard and a projected Armijo search
+//! whose trials after the first model the penalty "walls" of the objective (see
+//! `ProjectedNewton::line_search`).
 //!
 //! Why this method: the DNMPC program has only 3M + 1 variables and box constraints, its
 //! objective is a sum of squares plus a few smooth terms, and the exact penalty makes it stiff
@@ -8,7 +10,9 @@
 //! a handful of iterations, and the dense (3M + 1)² system is tiny. Per iteration: identify the
 //! ε-active bounds (at a bound with the gradient pushing outward), solve the Newton system on
 //! the free variables (Cholesky, regularised until positive definite), search along the
-//! projection arc. All buffers are allocated once in [`ProjectedNewton::new`].
+//! projection arc. Every trial is evaluated with gradient and curvature, so the accepted one
+//! is the next iterate as it is (one evaluation per iteration when the Newton step is
+//! accepted). All buffers are allocated once in [`ProjectedNewton::new`].
 
 use crate::cost::Need;
 use nalgebra::{Cholesky, DMatrix, DVector};
@@ -93,20 +97,50 @@ pub struct Report {
 /// (relative) decrement test without a single step; see `solve`.
 pub const ZERO_STEP_GRADIENT: f64 = 1e-6;
 
+/// A point of the search with what the solver needs there.
+#[derive(Debug, Clone)]
+struct Point {
+    y: Vec<f64>,
+    f: f64,
+    grad: Vec<f64>,
+    hess: DMatrix<f64>,
+}
+
+impl Point {
+    fn new(dim: usize) -> Self {
+        Self { y: vec![0.0; dim], f: f64::NAN, grad: vec![0.0; dim], hess: DMatrix::zeros(dim, dim) }
+    }
+
+    /// Evaluates value, gradient and curvature at `self.y`.
+    fn eval(&mut self, prob: &mut (impl BoxProblem + ?Sized)) {
+        self.f = prob.eval(&self.y, Need::Hessian, &mut self.grad, &mut self.hess);
+    }
+}
+
 /// Solver with preallocated buffers for problems of one dimension.
 #[derive(Debug, Clone)]
 pub struct ProjectedNewton {
     pub settings: Settings,
     lower: Vec<f64>,
     upper: Vec<f64>,
-    grad: Vec<f64>,
-    trial: Vec<f64>,
+    /// The current iterate.
+    cur: Point,
+    /// The trial point being evaluated, and the best accepted trial of this iteration.
+    trial: Point,
+    best: Point,
     free: Vec<bool>,
-    hess: DMatrix<f64>,
     work: DMatrix<f64>,
     step: DVector<f64>,
-    scratch_grad: Vec<f64>,
+    /// The trial's displacement from the current iterate.
+    delta: Vec<f64>,
 }
+
+/// How much faster than its model the objective may fall along an accepted full step before
+/// the search tries the doubled step (see `line_search`).
+const EXTRAPOLATE_RATIO: f64 = 1.1;
+
+/// Trials per line search (each one objective evaluation).
+const MAX_TRIALS: u32 = 60;
 
 impl ProjectedNewton {
     pub fn new(dim: usize, settings: Settings) -> Self {
@@ -114,18 +148,18 @@ impl ProjectedNewton {
             settings,
             lower: vec![0.0; dim],
             upper: vec![0.0; dim],
-            grad: vec![0.0; dim],
-            trial: vec![0.0; dim],
+            cur: Point::new(dim),
+            trial: Point::new(dim),
+            best: Point::new(dim),
             free: vec![true; dim],
-            hess: DMatrix::zeros(dim, dim),
             work: DMatrix::zeros(dim, dim),
             step: DVector::zeros(dim),
-            scratch_grad: vec![0.0; dim],
+            delta: vec![0.0; dim],
         }
     }
 
     pub fn dim(&self) -> usize {
-        self.grad.len()
+        self.cur.y.len()
     }
 
     /// Minimises `prob` from `y` (projected into the box first); `y` holds the result.
@@ -134,20 +168,25 @@ impl ProjectedNewton {
         assert_eq!(prob.dim(), n, "solver built for another dimension");
         prob.bounds(&mut self.lower, &mut self.upper);
         for i in 0..n {
-            y[i] = y[i].clamp(self.lower[i], self.upper[i]);
+            self.cur.y[i] = y[i].clamp(self.lower[i], self.upper[i]);
         }
         let mut evaluations = 1;
-        let mut f = prob.eval(y, Need::Hessian, &mut self.grad, &mut self.hess);
-        if !f.is_finite() || self.grad.iter().any(|g| !g.is_finite()) {
-            return Report { outcome: Outcome::NonFinite, iterations: 0, evaluations, objective: f };
+        self.cur.eval(prob);
+        let report = |outcome, iterations, evaluations, cur: &Point, y: &mut [f64]| {
+            y.copy_from_slice(&cur.y);
+            Report { outcome, iterations, evaluations, objective: cur.f }
+        };
+        if !self.cur.f.is_finite() || self.cur.grad.iter().any(|g| !g.is_finite()) {
+            return report(Outcome::NonFinite, 0, evaluations, &self.cur, y);
         }
         let s = self.settings;
         for it in 0..s.max_iterations {
-            let pg = self.projected_gradient(y);
+            let f = self.cur.f;
+            let pg = self.projected_gradient();
             if pg <= s.gradient_tolerance {
-                return Report { outcome: Outcome::Converged, iterations: it, evaluations, objective: f };
+                return report(Outcome::Converged, it, evaluations, &self.cur, y);
             }
-            self.mark_free(y, pg.min(1e-3));
+            self.mark_free(pg.min(1e-3));
             let decrement = self.newton_direction();
             // The decrement test is relative to |f|. At the start point with a large projected
             // gradient, that is no evidence of an optimum: with a huge term in f (δ = 1e300
@@ -155,45 +194,43 @@ impl ProjectedNewton {
             // unchanged as "converged" after 0 iterations. There, take the step instead.
             let start_unproven = it == 0 && pg > ZERO_STEP_GRADIENT;
             if decrement <= s.decrement_tolerance * (1.0 + f.abs()) && !start_unproven {
-                return Report { outcome: Outcome::Converged, iterations: it, evaluations, objective: f };
+                return report(Outcome::Converged, it, evaluations, &self.cur, y);
             }
-            let (accepted, evals) = self.arc_search(prob, y, f);
+            let (mut accepted, evals) = self.line_search(prob);
             evaluations += evals;
-            let accepted = match accepted {
-                Some(ft) => Some(ft),
-                None => {
-                    // Fall back to the scaled gradient arc once.
-                    self.gradient_direction();
-                    let (a, e) = self.arc_search(prob, y, f);
-                    evaluations += e;
-                    a
-                }
-            };
-            let Some(f_new) = accepted else {
-                return Report { outcome: Outcome::Stalled, iterations: it, evaluations, objective: f };
-            };
-            y.copy_from_slice(&self.trial);
-            let f_old = f;
-            evaluations += 1;
-            f = prob.eval(y, Need::Hessian, &mut self.grad, &mut self.hess);
-            debug_assert!((f - f_new).abs() <= 1e-9 * (1.0 + f.abs()));
-            if (f_old - f).abs() <= 1e-15 * (1.0 + f.abs()) {
-                return Report { outcome: Outcome::Converged, iterations: it + 1, evaluations, objective: f };
+            if !accepted {
+                // Fall back to the scaled gradient arc once.
+                self.gradient_direction();
+                let (a, e) = self.line_search(prob);
+                evaluations += e;
+                accepted = a;
+            }
+            if !accepted {
+                return report(Outcome::Stalled, it, evaluations, &self.cur, y);
+            }
+            // The accepted trial was evaluated with its curvature: it becomes the iterate.
+            std::mem::swap(&mut self.cur, &mut self.best);
+            // No change in f: converged to rounding (or at a kink of a penalty, where the
+            // projected gradient need not reach its tolerance).
+            if (f - self.cur.f).abs() <= 1e-15 * (1.0 + self.cur.f.abs()) {
+                return report(Outcome::Converged, it + 1, evaluations, &self.cur, y);
             }
         }
-        Report { outcome: Outcome::MaxIterations, iterations: s.max_iterations, evaluations, objective: f }
+        report(Outcome::MaxIterations, s.max_iterations, evaluations, &self.cur, y)
     }
 
     /// max_i |y_i − P(y_i − g_i)|.
-    fn projected_gradient(&self, y: &[f64]) -> f64 {
-        (0..y.len()).map(|i| (y[i] - (y[i] - self.grad[i]).clamp(self.lower[i], self.upper[i])).abs()).fold(0.0, f64::max)
+    fn projected_gradient(&self) -> f64 {
+        let (y, g) = (&self.cur.y, &self.cur.grad);
+        (0..y.len()).map(|i| (y[i] - (y[i] - g[i]).clamp(self.lower[i], self.upper[i])).abs()).fold(0.0, f64::max)
     }
 
     /// A variable is held at its bound when within `eps` of it with the gradient pushing out.
-    fn mark_free(&mut self, y: &[f64], eps: f64) {
+    fn mark_free(&mut self, eps: f64) {
+        let (y, g) = (&self.cur.y, &self.cur.grad);
         for i in 0..y.len() {
-            let at_lower = y[i] <= self.lower[i] + eps && self.grad[i] > 0.0;
-            let at_upper = y[i] >= self.upper[i] - eps && self.grad[i] < 0.0;
+            let at_lower = y[i] <= self.lower[i] + eps && g[i] > 0.0;
+            let at_upper = y[i] >= self.upper[i] - eps && g[i] < 0.0;
             self.free[i] = !(at_lower || at_upper);
         }
     }
@@ -201,14 +238,15 @@ impl ProjectedNewton {
     /// Newton step on the free variables (zero on the held ones); returns −gᵀd/2.
     fn newton_direction(&mut self) -> f64 {
         let n = self.dim();
-        let max_diag = (0..n).map(|i| self.hess[(i, i)].abs()).fold(0.0, f64::max).max(1e-300);
+        let (hess, grad) = (&self.cur.hess, &self.cur.grad);
+        let max_diag = (0..n).map(|i| hess[(i, i)].abs()).fold(0.0, f64::max).max(1e-300);
         let mut mu = 0.0;
         loop {
-            self.work.copy_from(&self.hess);
+            self.work.copy_from(hess);
             for i in 0..n {
                 if self.free[i] {
                     self.work[(i, i)] += mu;
-                    self.step[i] = -self.grad[i];
+                    self.step[i] = -grad[i];
                 } else {
                     for j in 0..n {
                         self.work[(i, j)] = 0.0;
@@ -237,39 +275,136 @@ impl ProjectedNewton {
                 break;
             }
         }
-        -0.5 * (0..n).map(|i| self.grad[i] * self.step[i]).sum::<f64>()
+        -0.5 * (0..n).map(|i| self.cur.grad[i] * self.step[i]).sum::<f64>()
     }
 
     /// d = −g / max(H_ii, tiny) on the free variables.
     fn gradient_direction(&mut self) {
         for i in 0..self.dim() {
-            let hii = self.hess[(i, i)].abs().max(1e-12);
-            self.step[i] = if self.free[i] { -self.grad[i] / hii } else { 0.0 };
+            let hii = self.cur.hess[(i, i)].abs().max(1e-12);
+            self.step[i] = if self.free[i] { -self.cur.grad[i] / hii } else { 0.0 };
         }
     }
 
-    /// Backtracking along y(t) = P(y + t·d); on success `trial` holds the point.
-    fn arc_search(&mut self, prob: &mut (impl BoxProblem + ?Sized), y: &[f64], f: f64) -> (Option<f64>, u32) {
+    /// Sets `trial.y` = P(y + t·d) and `delta` = trial.y − y; returns gᵀΔ.
+    fn arc_point(&mut self, t: f64) -> f64 {
+        let mut slope = 0.0;
+        for i in 0..self.dim() {
+            let yi = self.cur.y[i];
+            self.trial.y[i] = (yi + t * self.step[i]).clamp(self.lower[i], self.upper[i]);
+            self.delta[i] = self.trial.y[i] - yi;
+            slope += self.cur.grad[i] * self.delta[i];
+        }
+        slope
+    }
+
+    /// ΔᵀHΔ at the current iterate (H the curvature model).
+    fn model_curvature(&self) -> f64 {
         let n = self.dim();
+        (0..n).map(|i| self.delta[i] * (0..n).map(|k| self.cur.hess[(i, k)] * self.delta[k]).sum::<f64>()).sum()
+    }
+
+    /// The search along the direction in `step`: on success `best` holds the accepted point,
+    /// evaluated with its curvature (so an accepted trial is the next iterate without another
+    /// evaluation). Returns (whether a trial was accepted, evaluations).
+    ///
+    /// Why not plain halving: the penalty terms make the objective piecewise — a velocity or
+    /// distance penalty that is inactive at y contributes nothing to the curvature model, and
+    /// with weight ω^(−α) ≈ 1e9 it rises like a wall once the step activates it. The Newton
+    /// step from the inactive side runs far into the wall, halving needs 7–30 trials to get
+    /// back in front of it, lands short of it, and the next iteration does the same again
+    /// (README, Performance: 80 % of all evaluations were such trials). So the first trial is
+    /// the Newton arc point P(y + d); when it fails, the segment ψ(s) = f(y + s·Δ), s ∈ [0, 1],
+    /// to it is modelled as the quadratic model plus a one-sided wall, ψ(s) ≈ q(s) +
+    /// K·max(0, s − s_w)², whose two unknowns (K, s_w) follow from the trial's value and slope
+    /// (the trial is evaluated with its gradient anyway); the next trial is the arc point at
+    /// s*·t, s* that model's minimiser, just past the wall, where the following Newton step
+    /// sees the now active penalty's curvature. (The trials stay on the projected arc: where
+    /// the projection bends it, the segment to a trial can be nearly orthogonal to the
+    /// gradient and searching along it made no progress.) Where the fit does not apply (the
+    /// trial is not above the model, or is not steeper), t is halved as before.
+    ///
+    /// And when the full step is accepted with the objective falling faster than the model
+    /// predicted (ρ ≥ 1.1: along ln ω the term δ·ω^β is exponential and the Newton step is
+    /// −1/β whatever the distance, so a cold start took ~40 iterations of one third each), the
+    /// doubled arc step is tried while it keeps improving.
+    ///
+    /// On the 36 paper instances this took the mean evaluations per solve from 53.0 to 7.5
+    /// (iterations 8.3 → 3.1), every objective as good as before within 1e-11 relative
+    /// (`tests/native_objective_baseline.rs`).
+    fn line_search(&mut self, prob: &mut (impl BoxProblem + ?Sized)) -> (bool, u32) {
+        let f = self.cur.f;
+        let armijo = self.settings.armijo;
         let mut t = 1.0;
+        let mut slope = self.arc_point(t);
         let mut evals = 0;
-        for _ in 0..60 {
-            let mut slope = 0.0;
-            for i in 0..n {
-                self.trial[i] = (y[i] + t * self.step[i]).clamp(self.lower[i], self.upper[i]);
-                slope += self.grad[i] * (self.trial[i] - y[i]);
+        let mut first = true;
+        while evals < MAX_TRIALS {
+            if slope.is_nan() || slope >= 0.0 {
+                return (false, evals);
             }
-            if slope >= 0.0 {
-                return (None, evals);
+            let curv = self.model_curvature().max(0.0);
+            evals += 1;
+            self.trial.eval(prob);
+            let ft = self.trial.f;
+            if ft.is_finite() && ft <= f + armijo * slope {
+                std::mem::swap(&mut self.trial, &mut self.best);
+                if first {
+                    let predicted = -(slope + 0.5 * curv);
+                    if predicted > 0.0 && f - ft >= EXTRAPOLATE_RATIO * predicted {
+                        evals += self.extrapolate(prob);
+                    }
+                }
+                return (true, evals);
+            }
+            first = false;
+            let c = if ft.is_finite() { self.wall_fit(slope, curv) } else { None };
+            t *= c.unwrap_or(0.5);
+            slope = self.arc_point(t);
+        }
+        (false, evals)
+    }
+
+    /// The minimiser s* ∈ (0, 1) of q(s) + K·max(0, s − s_w)² on the segment to the rejected
+    /// trial (see `line_search`), q(s) = f + a·s + b·s²/2 with a = gᵀΔ, b = ΔᵀHΔ; `None` where
+    /// the trial's value and slope do not fit such a wall.
+    fn wall_fit(&self, a: f64, b: f64) -> Option<f64> {
+        let ft = self.trial.f;
+        let slope_t: f64 = (0..self.dim()).map(|i| self.trial.grad[i] * self.delta[i]).sum();
+        // Excess of value and slope at s = 1 over the model: K(1 − s_w)² and 2K(1 − s_w).
+        let excess = ft - (self.cur.f + a + 0.5 * b);
+        let excess_slope = slope_t - (a + b);
+        if !(excess > 0.0 && excess_slope > 0.0 && slope_t.is_finite()) {
+            return None;
+        }
+        let width = 2.0 * excess / excess_slope; // 1 − s_w
+        let k = excess_slope * excess_slope / (4.0 * excess);
+        let s_wall = 1.0 - width;
+        // Stationary point on the wall side; if the model's own minimiser comes before the
+        // wall, that one.
+        let s = if b > 0.0 && -a / b <= s_wall { -a / b } else { (2.0 * k * s_wall - a) / (b + 2.0 * k) };
+        s.is_finite().then_some(s.clamp(1e-12, 0.9))
+    }
+
+    /// After an accepted full step that beat its model, tries P(y + t·d) for t = 2, 4, … while
+    /// the objective keeps falling; `best` holds the best point. Returns the evaluations.
+    fn extrapolate(&mut self, prob: &mut (impl BoxProblem + ?Sized)) -> u32 {
+        let mut evals = 0;
+        let mut t = 1.0;
+        while evals < MAX_TRIALS {
+            t *= 2.0;
+            self.arc_point(t);
+            if self.trial.y == self.best.y {
+                break;
             }
             evals += 1;
-            let ft = prob.eval(&self.trial, Need::Value, &mut self.scratch_grad, &mut self.work);
-            if ft.is_finite() && ft <= f + self.settings.armijo * slope {
-                return (Some(ft), evals);
+            self.trial.eval(prob);
+            if self.trial.f.is_nan() || self.trial.f >= self.best.f {
+                break;
             }
-            t *= 0.5;
+            std::mem::swap(&mut self.trial, &mut self.best);
         }
-        (None, evals)
+        evals
     }
 }
 
