@@ -15,6 +15,10 @@ pub enum SolveStatus {
     /// The line search could not decrease the objective further before the tolerance was met;
     /// the best iterate is used.
     Stalled,
+    /// The objective stopped decreasing (the native solver's stagnation test: a few steps in a
+    /// row each below a relative decrease of 1e-9) though the gradient test was not met, as
+    /// at a kink of a penalty; the iterate is used. Not a failure: it met a tolerance.
+    Stagnated,
     /// The solver failed (non-finite values, infeasible, error); the planner's backup was used.
     Failed,
     /// A search found no path (search-based planners); the backup was used.
@@ -32,6 +36,7 @@ impl SolveStatus {
             Self::Converged => "converged",
             Self::MaxIterations => "max_iterations",
             Self::Stalled => "stalled",
+            Self::Stagnated => "stagnated",
             Self::Failed => "failed",
             Self::NoPath => "no_path",
             Self::Aborted => "aborted",
@@ -40,7 +45,7 @@ impl SolveStatus {
 
     /// Whether the step counts as a solver failure in `solver_failures`.
     pub fn is_failure(self) -> bool {
-        !matches!(self, Self::Converged)
+        !matches!(self, Self::Converged | Self::Stagnated)
     }
 }
 

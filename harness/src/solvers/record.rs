@@ -2,10 +2,10 @@
 //! peers outside Rust (`benches/peers/casadi_dnmpc.py` writes the same columns).
 //!
 //! Columns: `instance` (the set's id), `backend` (label), `status` (`converged`,
-//! `max_iterations`, `stalled`, `non_finite`, `failed`), `objective` (eq. 23 at the returned
-//! point, as the backend's own code evaluates it), `objective_start` (at the common start
-//! point), `iterations`, `evaluations` (objective evaluations; −1 when a peer cannot count
-//! them), `solve_time_s` (median over `repeats` solves, the solve call alone), `repeats`,
+//! `max_iterations`, `stalled`, `stagnated`, `non_finite`, `failed`), `objective` (eq. 23 at
+//! the returned point, as the backend's own code evaluates it), `objective_start` (at the
+//! common start point), `iterations`, `evaluations` (objective evaluations; −1 when a peer
+//! cannot count them), `solve_time_s` (median over `repeats` solves, the solve call alone), `repeats`,
 //! `x` (the returned point σ_1x … σ_Mz ω, space-separated, exact round-trip digits).
 
 use super::csv_file::{bad, format_point, CsvFile};
@@ -15,7 +15,7 @@ use planners::solver::Outcome;
 use std::path::Path;
 
 /// The statuses a row may carry; only `converged` counts as a success.
-pub const STATUSES: [&str; 5] = ["converged", "max_iterations", "stalled", "non_finite", "failed"];
+pub const STATUSES: [&str; 6] = ["converged", "max_iterations", "stalled", "stagnated", "non_finite", "failed"];
 
 /// A solver outcome as a status.
 pub fn status_of(o: Outcome) -> &'static str {
@@ -23,6 +23,7 @@ pub fn status_of(o: Outcome) -> &'static str {
         Outcome::Converged => "converged",
         Outcome::MaxIterations => "max_iterations",
         Outcome::Stalled => "stalled",
+        Outcome::Stagnated => "stagnated",
         Outcome::NonFinite => "non_finite",
         Outcome::Failed => "failed",
     }

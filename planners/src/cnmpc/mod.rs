@@ -102,6 +102,7 @@ impl Cnmpc {
             Outcome::Converged => SolveStatus::Converged,
             Outcome::MaxIterations => SolveStatus::MaxIterations,
             Outcome::Stalled => SolveStatus::Stalled,
+            Outcome::Stagnated => SolveStatus::Stagnated,
             Outcome::NonFinite | Outcome::Failed => SolveStatus::Failed,
         };
         self.last = Some(x);

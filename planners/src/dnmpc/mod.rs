@@ -241,6 +241,7 @@ impl StepContext<'_> {
         let status = match sol.report.outcome {
             Outcome::Converged => SolveStatus::Converged,
             Outcome::MaxIterations => SolveStatus::MaxIterations,
+            Outcome::Stagnated => SolveStatus::Stagnated,
             _ => SolveStatus::Stalled,
         };
         agent.last = Some(sol.x.clone());

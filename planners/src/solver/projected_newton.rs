@@ -77,6 +77,10 @@ pub enum Outcome {
     MaxIterations,
     /// No decrease along the Newton arc nor the gradient arc.
     Stalled,
+    /// Converged in the objective, not in the gradient: the last few steps each decreased f by
+    /// less than a relative tolerance (see `STAGNATION_DECREASE`), as at a kink of a penalty
+    /// where the projected gradient cannot reach its tolerance.
+    Stagnated,
     /// The objective or its gradient was not finite at the start.
     NonFinite,
     /// The solver reported an error outside its iterations (e.g. an invalid option, a
@@ -117,6 +121,21 @@ impl Point {
     }
 }
 
+/// The step of a variable held at its bound (within ε of it, the gradient pushing out): onto
+/// that bound.
+///
+/// Why not zero (as before): a held variable that is not exactly at its bound then never gets
+/// there, and the solve converges (by the decrement test, which sees only the free variables)
+/// at a point that is not stationary. On the paper layouts a σ component held 5e-4 inside its
+/// bound with gradient 0.018 ended a solve 3e-6 relative above the optimum.
+fn held_step(g: f64, y: f64, lower: f64, upper: f64) -> f64 {
+    if g > 0.0 {
+        lower - y
+    } else {
+        upper - y
+    }
+}
+
 /// Solver with preallocated buffers for problems of one dimension.
 #[derive(Debug, Clone)]
 pub struct ProjectedNewton {
@@ -141,6 +160,25 @@ const EXTRAPOLATE_RATIO: f64 = 1.1;
 
 /// Trials per line search (each one objective evaluation).
 const MAX_TRIALS: u32 = 60;
+
+/// The stagnation test: a solve whose last `STAGNATION_ITERATIONS` accepted steps each
+/// decreased f by at most `STAGNATION_DECREASE`·(1 + |f|) ends as [`Outcome::Stagnated`].
+///
+/// Why: the obstacle term's velocity factor 1 + λ·max(0, −(v − c_v)·n) has a kink, and where
+/// the optimum lies on it (a UAV inside a safety radius, moving tangentially) the gradient
+/// jumps there and the projected-gradient test cannot be met. The Newton step, whose model
+/// does not see the kink, crosses it every iteration, the search cuts it back, and the iterates
+/// creep along the kink: on the 48 paper layouts such solves (main's solver: 154 at the cap)
+/// decreased f by 1–7e-10 relative per iteration for ~90 iterations up to the cap, ~6e-8
+/// relative in all. Smooth Newton convergence passes through such decreases in one or two
+/// iterations, so ten in a row mark the creep. Looser settings stopped too early: with 1e-9 and
+/// 5 (or 10, or 20) iterations, two of 3663 instances of two layouts ended 1.5e-6 relative
+/// above main's result, which crept on and then sped up; with 1e-10 and 10 none did.
+const STAGNATION_DECREASE: f64 = 1e-10;
+const STAGNATION_ITERATIONS: u32 = 10;
+
+/// The smallest fraction of the arc step a wall fit may propose (see `wall_fit`).
+const WALL_MIN_FRACTION: f64 = 0.01;
 
 impl ProjectedNewton {
     pub fn new(dim: usize, settings: Settings) -> Self {
@@ -180,6 +218,8 @@ impl ProjectedNewton {
             return report(Outcome::NonFinite, 0, evaluations, &self.cur, y);
         }
         let s = self.settings;
+        // Consecutive iterations whose decrease was below `STAGNATION_DECREASE`.
+        let mut slow = 0;
         for it in 0..s.max_iterations {
             let f = self.cur.f;
             let pg = self.projected_gradient();
@@ -215,6 +255,11 @@ impl ProjectedNewton {
             if (f - self.cur.f).abs() <= 1e-15 * (1.0 + self.cur.f.abs()) {
                 return report(Outcome::Converged, it + 1, evaluations, &self.cur, y);
             }
+            // Creeping along a kink (see `STAGNATION_DECREASE`): stop, as its own outcome.
+            slow = if f - self.cur.f <= STAGNATION_DECREASE * (1.0 + self.cur.f.abs()) { slow + 1 } else { 0 };
+            if slow >= STAGNATION_ITERATIONS {
+                return report(Outcome::Stagnated, it + 1, evaluations, &self.cur, y);
+            }
         }
         report(Outcome::MaxIterations, s.max_iterations, evaluations, &self.cur, y)
     }
@@ -235,7 +280,8 @@ impl ProjectedNewton {
         }
     }
 
-    /// Newton step on the free variables (zero on the held ones); returns −gᵀd/2.
+    /// Newton step on the free variables (onto their bound on the held ones, see
+    /// [`held_step`]); returns −gᵀd/2.
     fn newton_direction(&mut self) -> f64 {
         let n = self.dim();
         let (hess, grad) = (&self.cur.hess, &self.cur.grad);
@@ -253,7 +299,7 @@ impl ProjectedNewton {
                         self.work[(j, i)] = 0.0;
                     }
                     self.work[(i, i)] = 1.0;
-                    self.step[i] = 0.0;
+                    self.step[i] = held_step(grad[i], self.cur.y[i], self.lower[i], self.upper[i]);
                 }
             }
             let m = std::mem::replace(&mut self.work, DMatrix::zeros(0, 0));
@@ -278,11 +324,12 @@ impl ProjectedNewton {
         -0.5 * (0..n).map(|i| self.cur.grad[i] * self.step[i]).sum::<f64>()
     }
 
-    /// d = −g / max(H_ii, tiny) on the free variables.
+    /// d = −g / max(H_ii, tiny) on the free variables, onto their bound on the held ones.
     fn gradient_direction(&mut self) {
         for i in 0..self.dim() {
             let hii = self.cur.hess[(i, i)].abs().max(1e-12);
-            self.step[i] = if self.free[i] { -self.cur.grad[i] / hii } else { 0.0 };
+            let (g, y) = (self.cur.grad[i], self.cur.y[i]);
+            self.step[i] = if self.free[i] { -g / hii } else { held_step(g, y, self.lower[i], self.upper[i]) };
         }
     }
 
@@ -380,10 +427,20 @@ impl ProjectedNewton {
         let width = 2.0 * excess / excess_slope; // 1 − s_w
         let k = excess_slope * excess_slope / (4.0 * excess);
         let s_wall = 1.0 - width;
+        // A wall that starts at or behind the current point is no quadratic wall in front of
+        // it but a kink there (the obstacle term's velocity factor λ·max(0, −(v − c_v)·n) has
+        // one): the objective rises with a slope jump right away, the fit's minimiser is ~0,
+        // and the steps it took (clamped to 1e-12 of the arc) made no progress, iteration after
+        // iteration, until the cap. There halving applies.
+        if s_wall.is_nan() || s_wall <= 0.0 {
+            return None;
+        }
         // Stationary point on the wall side; if the model's own minimiser comes before the
         // wall, that one.
         let s = if b > 0.0 && -a / b <= s_wall { -a / b } else { (2.0 * k * s_wall - a) / (b + 2.0 * k) };
-        s.is_finite().then_some(s.clamp(1e-12, 0.9))
+        // At most a factor 100 per trial: a fit that is off costs one more trial, not a step
+        // too short to make progress.
+        s.is_finite().then_some(s.clamp(WALL_MIN_FRACTION, 0.9))
     }
 
     /// After an accepted full step that beat its model, tries P(y + t·d) for t = 2, 4, … while
@@ -482,5 +539,40 @@ mod tests {
         let r = s.solve(&mut Swamped, &mut y);
         assert!(!(r.outcome == Outcome::Converged && r.iterations == 0), "start declared converged: {r:?}");
         assert!(r.outcome != Outcome::Converged || (y[0] - 1.0).abs() < 1e-6, "{r:?} at {y:?}");
+    }
+
+    /// f = (a − 2)² + (b − 0.3)² on a ∈ [−1, 1]: started 5e-4 below the bound a = 1 (with the
+    /// gradient pushing out, so a is held), the solve must still end on the bound.
+    struct NearBound;
+    impl BoxProblem for NearBound {
+        fn dim(&self) -> usize {
+            2
+        }
+        fn bounds(&self, l: &mut [f64], u: &mut [f64]) {
+            l.copy_from_slice(&[-1.0, -1.0]);
+            u.copy_from_slice(&[1.0, 1.0]);
+        }
+        fn eval(&mut self, y: &[f64], need: Need, g: &mut [f64], h: &mut DMatrix<f64>) -> f64 {
+            if need >= Need::Gradient {
+                g[0] = 2.0 * (y[0] - 2.0);
+                g[1] = 2.0 * (y[1] - 0.3);
+            }
+            if need >= Need::Hessian {
+                h.fill(0.0);
+                h[(0, 0)] = 2.0;
+                h[(1, 1)] = 2.0;
+            }
+            (y[0] - 2.0).powi(2) + (y[1] - 0.3).powi(2)
+        }
+    }
+
+    #[test]
+    fn a_held_variable_near_its_bound_is_moved_onto_it() {
+        let mut s = ProjectedNewton::new(2, Settings::default());
+        let mut y = [1.0 - 5e-4, 0.0];
+        let r = s.solve(&mut NearBound, &mut y);
+        assert_eq!(r.outcome, Outcome::Converged, "{r:?}");
+        assert_eq!(y[0], 1.0, "{y:?}");
+        assert!((y[1] - 0.3).abs() < 1e-12, "{y:?}");
     }
 }
