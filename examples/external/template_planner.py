@@ -73,7 +73,7 @@ class Template:
                 # measured state with forward Euler. Give "p" and "v" (N + 1 each) to report
                 # another prediction.
                 "prediction": {"a": [accel] * self.stages},
-                "status": "converged",  # or max_iterations, stalled, failed, no_path
+                "status": "converged",  # or max_iterations, stalled, stagnated, failed, no_path
                 "iterations": 0,
                 # "objective": 1.23,    # optional, your solver's objective
                 "solve_time_s": time.perf_counter() - start,

@@ -11,9 +11,9 @@
 //! 2. `solver_failure` — the run stopped early on a planner error (the `failure` column), or at
 //!    least one UAV-step has a status that means the planner produced no usable plan of its own:
 //!    `failed` (solver error, backup flown), `no_path` (search found nothing, backup flown) or
-//!    `aborted` (a condition on which the method's authors end the run). `max_iterations` and
-//!    `stalled` do not count: the planner flies its best iterate, by design (they are still
-//!    counted in `solver_failures`). Before `timeout` because a run that needed its backup did
+//!    `aborted` (a condition on which the method's authors end the run). `max_iterations`,
+//!    `stalled` and `stagnated` do not count: the planner flies its best iterate, by design
+//!    (the first two are still counted in `solver_failures`). Before `timeout` because a run that needed its backup did
 //!    not show the planner's own behaviour, whether or not it then arrived; one such step is
 //!    enough, because a share threshold would be a free parameter without a source.
 //! 3. `timeout` — not every UAV was within `tolerance_m` of its target before `time_cap_s`.
@@ -144,7 +144,7 @@ mod tests {
     fn statuses_that_count_as_unusable() {
         assert!(is_unusable_plan(SolveStatus::Failed) && is_unusable_plan(SolveStatus::NoPath) && is_unusable_plan(SolveStatus::Aborted));
         assert!(!is_unusable_plan(SolveStatus::Converged) && !is_unusable_plan(SolveStatus::MaxIterations));
-        assert!(!is_unusable_plan(SolveStatus::Stalled));
+        assert!(!is_unusable_plan(SolveStatus::Stalled) && !is_unusable_plan(SolveStatus::Stagnated));
         for o in Outcome::ALL {
             assert_eq!(Outcome::parse(o.as_str()), Some(o));
         }

@@ -575,4 +575,45 @@ mod tests {
         assert_eq!(y[0], 1.0, "{y:?}");
         assert!((y[1] - 0.3).abs() < 1e-12, "{y:?}");
     }
+
+    /// f = (a − 2)² + b² + 10·max(0, a − b): the exact penalty puts the minimum on the kink
+    /// a = b, at (1, 1) (there the smooth gradient (−2, 2) is balanced by 0.2 of the penalty's
+    /// (10, −10)). The curvature model never sees the kink, so the Newton step crosses it every
+    /// iteration and the search cuts it back: the iterates creep along the kink with shrinking
+    /// decreases and the projected gradient (≥ 2 at every point near the kink) never meets its
+    /// tolerance. The solve must end as `Stagnated` near (1, 1), not at the iteration cap.
+    struct Kink;
+    impl BoxProblem for Kink {
+        fn dim(&self) -> usize {
+            2
+        }
+        fn bounds(&self, l: &mut [f64], u: &mut [f64]) {
+            l.copy_from_slice(&[-10.0, -10.0]);
+            u.copy_from_slice(&[10.0, 10.0]);
+        }
+        fn eval(&mut self, y: &[f64], need: Need, g: &mut [f64], h: &mut DMatrix<f64>) -> f64 {
+            let active = y[0] > y[1];
+            if need >= Need::Gradient {
+                g[0] = 2.0 * (y[0] - 2.0) + if active { 10.0 } else { 0.0 };
+                g[1] = 2.0 * y[1] - if active { 10.0 } else { 0.0 };
+            }
+            if need >= Need::Hessian {
+                h.fill(0.0);
+                h[(0, 0)] = 2.0;
+                h[(1, 1)] = 2.0;
+            }
+            (y[0] - 2.0).powi(2) + y[1].powi(2) + 10.0 * (y[0] - y[1]).max(0.0)
+        }
+    }
+
+    #[test]
+    fn creeping_along_a_penalty_kink_ends_as_stagnated() {
+        let mut s = ProjectedNewton::new(2, Settings::default());
+        let mut y = [-1.0, 3.0];
+        let r = s.solve(&mut Kink, &mut y);
+        assert_eq!(r.outcome, Outcome::Stagnated, "{r:?} at {y:?}");
+        assert!(r.iterations < Settings::default().max_iterations, "{r:?}");
+        assert!((y[0] - 1.0).abs() < 1e-3 && (y[1] - 1.0).abs() < 1e-3, "{r:?} at {y:?}");
+        assert!((r.objective - 2.0).abs() < 1e-5, "{r:?}");
+    }
 }
