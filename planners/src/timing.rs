@@ -8,9 +8,52 @@
 //! time itself over a different span (or forget to), and the runner reads the same quantity
 //! from every planner. [`time_solver`] measures the solver-only part, where a planner has one,
 //! for the separate `solver_time_s` column.
+//!
+//! Time a thread spends blocked on a process-wide resource that only exists because several
+//! runs share one process — the lock that serializes Ipopt, whose MUMPS is not thread-safe
+//! (`ipopt::problem`) — is not compute time: a UAV's own computer would not wait for another
+//! run's solve. [`excluding_wait`] measures such a wait and every boundary here subtracts what
+//! its thread waited inside it. Without this, two Ipopt-backed runs of a parallel experiment
+//! (pinned to two CPUs) timed each other's solves: table2's `dnmpc_ipopt` read 2.8× (mean) and
+//! 4.2× (p99) its serial time, `luis_nlp` 2.1× and 1.9×. Waits on threads the planner spawns
+//! itself are not seen (none of the Ipopt-backed planners solves on its own threads).
 
 use crate::plan::Plan;
+use std::cell::Cell;
 use std::time::Instant;
+
+thread_local! {
+    /// Seconds this thread has waited in [`excluding_wait`] since it started.
+    static WAITED_S: Cell<f64> = const { Cell::new(0.0) };
+}
+
+/// Runs `wait` (the acquisition of a process-wide lock) and books its duration as excluded
+/// from every timing boundary that encloses it on this thread.
+pub fn excluding_wait<T>(wait: impl FnOnce() -> T) -> T {
+    let start = Instant::now();
+    let out = wait();
+    let waited = start.elapsed().as_secs_f64();
+    WAITED_S.with(|w| w.set(w.get() + waited));
+    out
+}
+
+/// A running clock that leaves out this thread's [`excluding_wait`] time.
+struct Clock {
+    start: Instant,
+    waited_at_start: f64,
+}
+
+impl Clock {
+    fn start() -> Self {
+        Self { start: Instant::now(), waited_at_start: WAITED_S.with(Cell::get) }
+    }
+
+    fn seconds(&self) -> f64 {
+        let elapsed = self.start.elapsed().as_secs_f64();
+        let waited = WAITED_S.with(Cell::get) - self.waited_at_start;
+        (elapsed - waited).max(0.0)
+    }
+}
 
 /// One UAV's plan with its harness-defined compute time. Made only by [`time_uav`] and
 /// [`time_joint`]; reads as its [`Plan`] through `Deref`.
@@ -54,26 +97,26 @@ pub fn time_uav(work: impl FnOnce() -> Plan) -> UavPlan {
 /// [`time_uav`] for work that also yields a by-product made on the way (e.g. the NLP instance
 /// kept for `--dump-instances`), returned beside the plan and timed with it.
 pub fn time_uav_with<T>(work: impl FnOnce() -> (Plan, T)) -> (UavPlan, T) {
-    let start = Instant::now();
+    let clock = Clock::start();
     let (plan, extra) = work();
-    (UavPlan { plan, compute_time_s: start.elapsed().as_secs_f64(), joint: false }, extra)
+    (UavPlan { plan, compute_time_s: clock.seconds(), joint: false }, extra)
 }
 
 /// Runs a centralized planner's joint `work` (one plan per UAV) and gives every plan the joint
 /// time, marked joint.
 pub fn time_joint(work: impl FnOnce() -> Vec<Plan>) -> Vec<UavPlan> {
-    let start = Instant::now();
+    let clock = Clock::start();
     let plans = work();
-    let t = start.elapsed().as_secs_f64();
+    let t = clock.seconds();
     plans.into_iter().map(|plan| UavPlan { plan, compute_time_s: t, joint: true }).collect()
 }
 
 /// Runs a solver call and returns its result with the seconds it took (the `solver_time_s`
 /// column: the numerical solve alone, without problem building or fallback).
 pub fn time_solver<T>(solve: impl FnOnce() -> T) -> (T, f64) {
-    let start = Instant::now();
+    let clock = Clock::start();
     let out = solve();
-    (out, start.elapsed().as_secs_f64())
+    (out, clock.seconds())
 }
 
 #[cfg(test)]
@@ -102,6 +145,28 @@ mod tests {
         });
         assert!(p.compute_time_s() >= 3e-3, "{}", p.compute_time_s());
         assert!(!p.is_joint());
+    }
+
+    /// A wait booked with `excluding_wait` inside a boundary is left out of it, and only of
+    /// the boundaries on the waiting thread.
+    #[test]
+    fn a_booked_wait_is_not_compute_time() {
+        let ms = std::time::Duration::from_millis;
+        let p = time_uav(|| {
+            std::thread::sleep(ms(3));
+            excluding_wait(|| std::thread::sleep(ms(50)));
+            plan()
+        });
+        assert!(p.compute_time_s() >= 3e-3 && p.compute_time_s() < 40e-3, "{}", p.compute_time_s());
+        let (_, solver) = time_solver(|| excluding_wait(|| std::thread::sleep(ms(20))));
+        assert!(solver < 15e-3, "{solver}");
+        let other = std::thread::spawn(move || {
+            time_uav(|| {
+                std::thread::sleep(ms(20));
+                plan()
+            })
+        });
+        assert!(other.join().unwrap().compute_time_s() >= 20e-3);
     }
 
     #[test]

@@ -14,8 +14,9 @@
 //! One solve at a time per process: Debian's Ipopt uses the sequential MUMPS, whose global
 //! state is not thread-safe (two concurrent solves crashed with `PB allocation in
 //! DMUMPS_LOAD_INIT` and SIGSEGV in the tests), so [`solve`] holds a process-wide lock from
-//! problem creation to its release. Solves from several threads are serialized; wall-time
-//! measurements taken around [`solve`] then include the wait.
+//! problem creation to its release. Solves from several threads are serialized; the wait is
+//! booked with `timing::excluding_wait`, so the harness's compute-time boundaries leave it out
+//! (wall-time columns keep it).
 
 use super::ffi;
 use super::options::{HessianMode, OptionValue, Options, NO_OPTION_FILE, WARM_START};
@@ -379,7 +380,8 @@ pub fn solve(nlp: &mut dyn Nlp, x: &mut [f64], warm: Option<&Multipliers>, opts:
         *b = ipopt_bound(*b);
     }
     // A poisoned lock only means another solve's Rust code panicked; Ipopt is not affected.
-    let _guard = IPOPT_LOCK.lock().unwrap_or_else(|e| e.into_inner());
+    // The wait is booked as not compute time (`timing::excluding_wait`): another run's solve.
+    let _guard = crate::timing::excluding_wait(|| IPOPT_LOCK.lock().unwrap_or_else(|e| e.into_inner()));
     // SAFETY: the arrays hold n and m values as declared (Ipopt copies them); the callbacks
     // have the header's signatures; index_style 0 = C indexing, as our structures.
     let raw = unsafe {
