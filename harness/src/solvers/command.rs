@@ -102,10 +102,11 @@ fn write_comparison(
         .filter(|l| l.group == "all")
         .map(|l| {
             format!(
-                "{}: {}/{} converged, {} worse than best, median {:.1} µs, shm ratio {}",
+                "{}: {}/{} solved (reported success on {}), {} worse than best, median {:.1} µs, shm ratio {}",
                 l.backend,
                 l.successes,
                 l.instances,
+                l.reported,
                 l.worse,
                 l.median_time_s * 1e6,
                 l.shm.iter().map(|(sh, _, r)| format!("{r:.3} (sh {sh} s)")).collect::<Vec<_>>().join(", ")

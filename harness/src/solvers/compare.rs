@@ -110,6 +110,17 @@ impl Table {
         relative_gap(self.evaluated[p][b], self.best[p])
     }
 
+    /// Whether backend b solved instance p: it reported success ([`SolveRecord::success`]) and
+    /// its point is within `tolerance` (relative) of the best objective any backend found.
+    ///
+    /// Why both: a solve time only means something at an equal result. A backend that stops
+    /// early and reports `converged` 86 % above the optimum (OpEn's PANOC on some cold starts)
+    /// would otherwise win on time; as in qpbenchmark, such a solve is a failure and counts at
+    /// the time limit.
+    pub fn solved(&self, p: usize, b: usize, tolerance: f64) -> bool {
+        self.cells[p][b].as_ref().is_some_and(|r| r.success()) && !worse(self.gap(p, b), tolerance)
+    }
+
     /// |own objective − Rust objective| / |Rust objective| at backend b's point on instance p.
     pub fn mismatch(&self, p: usize, b: usize) -> f64 {
         let e = self.evaluated[p][b];
@@ -123,6 +134,9 @@ pub struct SummaryLine {
     pub group: String,
     pub backend: String,
     pub instances: usize,
+    /// Instances where the backend reported success ([`SolveRecord::success`]).
+    pub reported: usize,
+    /// Instances it solved ([`Table::solved`]): reported success at the best objective.
     pub successes: usize,
     /// Instances whose objective is more than the gap tolerance above the best (or missing).
     pub worse: usize,
@@ -156,8 +170,9 @@ pub fn summarize(set: &[Entry], table: &Table, config: &Config) -> Vec<SummaryLi
         let mut lines: Vec<SummaryLine> = Vec::new();
         for (b, label) in table.backends.iter().enumerate() {
             let rows: Vec<Option<&SolveRecord>> = ps.iter().map(|&p| table.cells[p][b].as_ref()).collect();
-            let ok = |r: &Option<&SolveRecord>| r.is_some_and(|r| r.success());
-            let times: Vec<f64> = rows.iter().map(|r| if ok(r) { r.expect("ok").solve_time_s } else { config.time_limit_s }).collect();
+            let solved = |p: usize| table.solved(p, b, config.gap_tolerance);
+            let times: Vec<f64> =
+                ps.iter().zip(&rows).map(|(&p, r)| if solved(p) { r.expect("solved").solve_time_s } else { config.time_limit_s }).collect();
             let gaps: Vec<f64> = ps.iter().map(|&p| table.gap(p, b)).collect();
             let med = |f: &dyn Fn(&SolveRecord) -> f64| {
                 median(&mut rows.iter().flatten().map(|r| f(r)).filter(|v| *v >= 0.0).collect::<Vec<_>>())
@@ -165,7 +180,7 @@ pub fn summarize(set: &[Entry], table: &Table, config: &Config) -> Vec<SummaryLi
             let mut ratios: Vec<f64> = ps
                 .iter()
                 .filter_map(|&p| match (&table.cells[p][0], &table.cells[p][b]) {
-                    (Some(r0), Some(r)) if r0.success() && r.success() => Some(r.solve_time_s / r0.solve_time_s),
+                    (Some(r0), Some(r)) if table.solved(p, 0, config.gap_tolerance) && solved(p) => Some(r.solve_time_s / r0.solve_time_s),
                     _ => None,
                 })
                 .collect();
@@ -173,7 +188,8 @@ pub fn summarize(set: &[Entry], table: &Table, config: &Config) -> Vec<SummaryLi
                 group: g.name(),
                 backend: label.clone(),
                 instances: ps.len(),
-                successes: rows.iter().filter(|r| ok(r)).count(),
+                reported: rows.iter().filter(|r| r.is_some_and(|r| r.success())).count(),
+                successes: ps.iter().filter(|&&p| solved(p)).count(),
                 worse: gaps.iter().filter(|x| worse(**x, config.gap_tolerance)).count(),
                 max_gap: gaps.iter().copied().filter(|x| x.is_finite()).fold(0.0, f64::max),
                 max_objective_mismatch: ps.iter().map(|&p| table.mismatch(p, b)).filter(|x| x.is_finite()).fold(0.0, f64::max),
@@ -213,6 +229,7 @@ impl SummaryLine {
             ("group".into(), Cell::Str(self.group.clone())),
             ("backend".into(), Cell::Str(self.backend.clone())),
             ("instances".into(), Cell::I64(self.instances as i64)),
+            ("reported_success_pct".into(), Cell::F64(100.0 * self.reported as f64 / self.instances.max(1) as f64)),
             ("success_pct".into(), Cell::F64(100.0 * self.successes as f64 / self.instances.max(1) as f64)),
             ("worse_than_best".into(), Cell::I64(self.worse as i64)),
             ("max_rel_gap".into(), Cell::F64(self.max_gap)),
@@ -268,13 +285,14 @@ fn summary_md(set: &InstanceSet, table: &Table, config: &Config, lines: &[Summar
     repeats.dedup();
     let mut md = format!(
         "# Solver comparison\n\n{}\n\n{} instances from `{}`, {} backends; each solve repeated {} times \
-         (median time; the solve call alone). A success is a `converged` status with a finite objective. \
+         (median time; the solve call alone). A success (`success_pct`) is a reported success (`converged`, or the native solver's `stagnated`; `reported_success_pct`) \
+         with a finite objective within the gap tolerance of the best any backend found: only such solves count with their time. \
          Every returned point is re-evaluated with the Rust objective (`objective_rust` in comparison.csv) \
          and gaps compare those values; `max_objective_mismatch` is the largest relative difference between a backend's own \
          objective and the Rust one at its point (the same-problem check for peers). \
          `worse_than_best` counts instances whose objective exceeds the best any backend found by more than {} \
          (relative), or that have none. `shm_*`: shifted geometric mean of the solve time (qpbenchmark's definition, \
-         failures counted at {} s), `shm_ratio_*` divided by the group's best backend; sh = 10 s is qpbenchmark's \
+         other solves counted at {} s), `shm_ratio_*` divided by the group's best backend; sh = 10 s is qpbenchmark's \
          shift for times. `median_time_ratio_vs_{reference}`: median over instances both solved of time / {reference}'s. \
          Load average at the start: {}.\n\n",
         config.description,
@@ -347,7 +365,9 @@ pub fn write(
         .enumerate()
         .map(|(b, label)| ProfileInput {
             label: label.clone(),
-            values: table.cells.iter().map(|row| row[b].as_ref().filter(|r| r.success()).map(|r| r.solve_time_s)).collect(),
+            values: (0..table.cells.len())
+                .map(|p| table.cells[p][b].as_ref().filter(|_| table.solved(p, b, config.gap_tolerance)).map(|r| r.solve_time_s))
+                .collect(),
         })
         .collect();
     let title = format!("Performance profile of solve time, {} DNMPC instances (eq. 23)", set.entries.len());

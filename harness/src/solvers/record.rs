@@ -14,7 +14,7 @@ use crate::tables::{Cell, Row};
 use planners::solver::Outcome;
 use std::path::Path;
 
-/// The statuses a row may carry; only `converged` counts as a success.
+/// The statuses a row may carry; `converged` and `stagnated` count as a reported success.
 pub const STATUSES: [&str; 6] = ["converged", "max_iterations", "stalled", "stagnated", "non_finite", "failed"];
 
 /// A solver outcome as a status.
@@ -45,9 +45,12 @@ pub struct SolveRecord {
 }
 
 impl SolveRecord {
-    /// Whether the backend reported convergence with a finite objective.
+    /// Whether the backend reported that a stopping tolerance was met (`converged`, or the
+    /// native solver's `stagnated`: the objective no longer falls, at a penalty's kink) with a
+    /// finite objective. Whether the point is as good as the best is the comparison's test
+    /// (`compare::Table::solved`).
     pub fn success(&self) -> bool {
-        self.status == "converged" && self.objective.is_finite()
+        matches!(self.status.as_str(), "converged" | "stagnated") && self.objective.is_finite()
     }
 
     pub fn row(&self) -> Row {

@@ -63,15 +63,25 @@ fn instances_run_and_compare_end_to_end() {
         r.solve_time_s *= 4.0;
     }
     peer[2].x[0] += 0.05;
+    // A second peer that reports `converged` everywhere but stops 1e-3 above the best on the
+    // first instance: a reported success, not a solve (its time must not count).
+    let mut early = runs.clone();
+    for r in &mut early {
+        r.backend = "early".into();
+    }
+    early[0].x[0] += 0.05;
     peer[2].objective = f64::NAN; // the peer's own value is re-evaluated by the Rust objective anyway
     let peer_csv = d.path().join("peer.csv");
     std::fs::write(&peer_csv, super::record::csv(&peer).unwrap()).unwrap();
     std::fs::write(peer_csv.with_extension("json"), "{\"peer\": \"test\", \"version\": \"1\"}").unwrap();
+    let early_csv = d.path().join("early.csv");
+    std::fs::write(&early_csv, super::record::csv(&early).unwrap()).unwrap();
+    std::fs::write(early_csv.with_extension("json"), "{\"peer\": \"early\", \"version\": \"1\"}").unwrap();
     let merged = d.path().join("merged");
     dispatch(SolversCommand::Compare {
         instances: set,
         config: config(d.path()),
-        runs: vec![out.join("runs.csv"), peer_csv],
+        runs: vec![out.join("runs.csv"), peer_csv, early_csv],
         out: merged.clone(),
     })
     .unwrap();
@@ -83,10 +93,17 @@ fn instances_run_and_compare_end_to_end() {
         .filter(|r| r.str("worse_than_best").unwrap() == "true")
         .map(|r| (r.str("instance").unwrap().to_string(), r.str("backend").unwrap().to_string()))
         .collect();
-    assert_eq!(flagged, [("paper_3uav/dnmpc_0/step00550_uav1".to_string(), "peer".to_string())]);
+    assert!(flagged.contains(&("paper_3uav/dnmpc_0/step00550_uav1".to_string(), "peer".to_string())), "{flagged:?}");
+    assert_eq!(flagged.iter().filter(|f| f.1 == "early").count(), 1, "{flagged:?}");
     let summary = CsvFile::read(&merged.join("summary.csv"), &[]).unwrap();
     let all: Vec<_> = summary.records().filter(|r| r.str("group").unwrap() == "all").collect();
-    assert_eq!(all.len(), 2);
+    assert_eq!(all.len(), 3);
+    // `early` reported success on 3 of 3 but solved 2: its first instance counts at the limit.
+    assert_eq!(all[2].f64("reported_success_pct").unwrap(), 100.0);
+    assert!((all[2].f64("success_pct").unwrap() - 200.0 / 3.0).abs() < 1e-9);
+    let early_times = [10.0, early[1].solve_time_s, early[2].solve_time_s];
+    let want = super::stats::shifted_geometric_mean(&early_times, 10.0).unwrap();
+    assert!((all[2].f64("shm_time_s_sh10s").unwrap() - want).abs() <= 1e-12 * want);
     // 4× native's time where both converged; the third instance has no finite own objective,
     // so it is no success and counts at the time limit in the shifted geometric means.
     assert!((all[1].f64("median_time_ratio_vs_native").unwrap() - 4.0).abs() < 1e-9);
