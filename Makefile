@@ -1,6 +1,6 @@
 # swarmbench — the two commands of the README:
 #   make reproduce   install what is missing, build in release, run every experiment, write results/
-#   make test        the same set-up, then the whole test suite (same release profile: one build)
+#   make test        the same set-up, then the whole test suite (the same build as reproduce)
 # and for CI and contributors:
 #   make lint            rustfmt --check and clippy -D warnings on every target
 #   make test-no-ipopt   the planners crate without the `ipopt` feature (no libipopt needed)
@@ -25,8 +25,14 @@ deps:
 	  $(SUDO) apt-get update -q && $(SUDO) env DEBIAN_FRONTEND=noninteractive apt-get install -y -q $$missing; \
 	fi
 
+# One build serves both commands: `build` compiles exactly what `make test` compiles (the
+# binary and the test binaries, with one feature resolution), so `make reproduce` after
+# `make test` builds nothing, and `make test` after `make reproduce` only runs the tests.
+# (`cargo build` alone would resolve the dependencies' features without the tests'
+# dev-dependencies and recompile a part of the tree.)
+WORKSPACE_BUILD := $(CARGO) test $(RELEASE) --workspace
 build: deps
-	$(CARGO) build $(RELEASE)
+	$(WORKSPACE_BUILD) --no-run
 
 # RESULTS=/tmp/x writes elsewhere. Parallel experiments run one run per CPU, each pinned to its
 # own (harness/src/cpu_pinning.rs). reproduce-full flies every family's `full_instances` (the
@@ -45,19 +51,19 @@ reproduce-full: build
 	echo "make reproduce-full: $$(( $$(date +%s) - start )) s of experiments"
 
 test: deps
-	$(CARGO) test $(RELEASE) --workspace
+	$(WORKSPACE_BUILD)
 
 lint:
 	$(CARGO) fmt --all -- --check
 	$(CARGO) clippy $(RELEASE) --workspace --all-targets -- -D warnings
 
 test-no-ipopt:
-	$(CARGO) test $(RELEASE) -p planners --no-default-features
+	$(CARGO) test $(RELEASE) -p planners
 
 bench: deps
 	$(CARGO) bench --locked -p harness --bench dnmpc_step --bench planner_step --bench backends
 
-# The solver comparison (issue 11): the same DNMPC NLP instances (eq. 23) solved by every
+# The solver comparison: the same DNMPC NLP instances (eq. 23) solved by every
 # backend of experiments/solvers/backends.toml and by a CasADi + Ipopt peer, side by side.
 #   make solver-instances  dump instances from paper_3uav, sweep_m and moving_obstacle, tag them
 #   make bench-peers       the set if missing, the Rust backends, the CasADi peer (in a venv), merged

@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """The artificial potential field planner in Python: the same law as the Rust `apf` planner
 (planners/src/apf/), operation for operation, so that its closed-loop flight matches the Rust
-one to 1e-9 (a test in sim/tests/external.rs checks it).
+one to 1e-9 (a test in sim/tests/it/external.rs checks it).
 
 Each UAV accelerates along a PD attraction to its target (norm capped) plus repulsions from
 obstacles (horizontal) and from neighbours (3-D, at their broadcast positions), clipped to the

@@ -11,6 +11,7 @@
 //! option is reported as `InvalidOption` without solving; Ipopt prints one line for it.
 #![cfg(feature = "ipopt")]
 
+#[path = "it/common/mod.rs"]
 mod common;
 
 use common::hs071::{Hs071, F_STAR, START};

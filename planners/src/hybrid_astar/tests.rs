@@ -1,5 +1,5 @@
 //! Tests of the search on constructed cases (the planner's closed loop on the paper's scenario
-//! is flown by the runner in `sim/tests/closed_loop.rs`).
+//! is flown by the runner in `sim/tests/it/closed_loop.rs`).
 
 use super::*;
 use crate::planner::parse_params;

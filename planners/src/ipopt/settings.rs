@@ -45,7 +45,7 @@ pub enum ObjectiveScaling {
 /// projected gradient's max-norm is at most 1e-9 in (σ, ln ω), or the Newton decrement at most
 /// 1e-13·(1 + |f|), or a step decreases f by at most 1e-15·(1 + |f|) (its "no more progress"
 /// rule, the counterpart of Ipopt's acceptable level). With these settings the two backends'
-/// optima agree to 1e-7·(1 + |f|) on the paper instances (`tests/backend_agreement.rs`).
+/// optima agree to 1e-7·(1 + |f|) on the paper instances (`planners/tests/it/backend_agreement.rs`).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct IpoptSettings {

@@ -3,7 +3,7 @@
 //! The defaults are the authors' comparison code: `test/comp_3approaches.m` driving
 //! `dmpc/matlab/solveSoftDMPCbound.m` of github.com/carlosluis/multiagent_planning, commit
 //! 6b305c1 (file:line references below are to that commit). Every option that departs from it
-//! names the line it departs from; `sim/tests/luis_octave.rs` checks the defaults against
+//! names the line it departs from; `sim/tests/it/luis_octave.rs` checks the defaults against
 //! trajectories of that code run under Octave.
 
 use crate::apf::ApfParams;

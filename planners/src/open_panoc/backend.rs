@@ -17,7 +17,7 @@
 //! projected-gradient norm below `tolerance`·L/0.95, so the rule loosens as the problem
 //! stiffens. The native projected Newton stops when the unit-step projected gradient
 //! max_i |y_i − Π(y_i − ∂_i f)| ≤ 1e-9 or the Newton decrement −gᵀd/2 ≤ 1e-13·(1 + |f|).
-//! `planners/tests/open_agreement.rs` evaluates the native rule's projected gradient at
+//! `planners/tests/it/open_agreement.rs` evaluates the native rule's projected gradient at
 //! both backends' results.
 //!
 //! # Known limitation on this NLP: the closed-loop paper flight cuts into an obstacle
@@ -36,14 +36,14 @@
 //! ‖γ·FPR‖ < 1e-5 is then met with gradients of up to ~1e-5·L ≈ 100 in the soft directions,
 //! where the obstacle repulsion lives. In closed loop it feeds itself: PANOC's plans leave v
 //! just above v_max (it stops before resolving that penalty), so the next warm start starts
-//! in the stiff region. On the instance of step 85, UAV 3 (`planners/tests/open_stall.rs`):
+//! in the stiff region. On the instance of step 85, UAV 3 (`planners/tests/it/open_stall.rs`):
 //! the warm start overshoots v_max by 4e-4 (largest curvature > 1e6); PANOC stops after 2
 //! iterations, 4e-4 from the start, at objective 15.21 where native (braking and sidestepping
 //! at the box corner) reaches 3.90; at PANOC's point ∂f/∂σ_x = −19 (the obstacle's push),
 //! the unit-step projected gradient is 0.5 (native stops at ≤ 1e-9) and the local curvature
 //! 14, so its γ came from the start. From the same warm starts of the OpEn flight, PANOC ends
 //! above native by > 1 % on 216 of 1686 solves, up to 4.1× on steps 75–120 where UAV 3 flies
-//! into the obstacle at (−1, −1.45) (`sim/tests/open_flight.rs`); from native's flight, on 63
+//! into the obstacle at (−1, −1.45) (`sim/tests/it/open_flight.rs`); from native's flight, on 63
 //! of 1689 (the 33 warm-started instances of `tests/data/paper_3uav_instances`, dumped from a
 //! native flight, agree within 2.5e-4). Because PANOC returns the half step with the smallest ‖γ·FPR‖, not the lowest
 //! cost, it can even end `Converged` above its own start (native flight, step 265, UAV 2:
@@ -63,7 +63,7 @@
 //!
 //! Allocation: nothing is allocated per solve except one vector of `dim` floats inside
 //! OpEn (its Lipschitz estimator's workspace, made at each solve's start); the rest lives in
-//! [`Panoc`] (`planners/tests/open_agreement.rs` counts it).
+//! [`Panoc`] (`planners/tests/it/open_agreement.rs` counts it).
 
 use super::settings::OpenSettings;
 use crate::cost::Need;

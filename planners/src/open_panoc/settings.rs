@@ -37,7 +37,7 @@ pub struct OpenSettings {
     /// meets ‖γ·FPR‖ < tolerance far from the optimum; a restart re-estimates L where it
     /// stands. 0 (default) = OpEn's plain solve. With `tolerance = 1e-9` and 3 restarts
     /// PANOC agrees with native on every paper instance, at ~10× the time
-    /// (`planners/tests/open_agreement.rs`, its `settings_sweep`).
+    /// (`planners/tests/it/open_agreement.rs`, its `settings_sweep`).
     pub restarts: u32,
 }
 

@@ -17,7 +17,7 @@ pub trait Backend: Send {
 ///
 /// Every buffer a solve needs (the solver's, the log-scaling wrapper's, the bounds and the
 /// point in log coordinates) is allocated in [`Native::new`] for one dimension, so
-/// [`Backend::solve`] allocates nothing (`planners/tests/no_alloc.rs` checks it).
+/// [`Backend::solve`] allocates nothing (`planners/tests/it/no_alloc.rs` checks it).
 #[derive(Debug, Clone)]
 pub struct Native {
     solver: ProjectedNewton,

@@ -378,7 +378,7 @@ impl ProjectedNewton {
     ///
     /// On the 36 paper instances this took the mean evaluations per solve from 53.0 to 7.5
     /// (iterations 8.3 → 3.1), every objective as good as before within 1e-11 relative
-    /// (`tests/native_objective_baseline.rs`).
+    /// (`planners/tests/it/native_objective_baseline.rs`).
     fn line_search(&mut self, prob: &mut (impl BoxProblem + ?Sized)) -> (bool, u32) {
         let f = self.cur.f;
         let armijo = self.settings.armijo;

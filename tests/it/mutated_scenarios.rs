@@ -5,7 +5,7 @@ use planners::Scenario;
 use proptest::prelude::*;
 use std::path::Path;
 
-const PAPER: &str = include_str!("../experiments/scenarios/paper_3uav.toml");
+const PAPER: &str = include_str!("../../experiments/scenarios/paper_3uav.toml");
 
 #[derive(Debug, Clone)]
 enum Mutation {

@@ -2,7 +2,7 @@
 //! error naming the field (exit 2 in the CLI), and the resolved parameters (defaults filled
 //! in) come back for the manifest.
 
-mod common;
+use crate::common;
 
 use sim::registry;
 use sim::scenarios;

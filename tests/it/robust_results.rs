@@ -11,8 +11,8 @@ use std::process::{Command, Output, Stdio};
 use std::time::Duration;
 
 const BIN: &str = env!("CARGO_BIN_EXE_swarmbench");
-const SCEN: &str = include_str!("../experiments/scenarios/paper_3uav.toml");
-const EXP: &str = include_str!("../experiments/paper_3uav.toml");
+const SCEN: &str = include_str!("../../experiments/scenarios/paper_3uav.toml");
+const EXP: &str = include_str!("../../experiments/paper_3uav.toml");
 
 /// The paper experiment with its scenario capped at `cap` seconds, into `dir`.
 fn experiment(dir: &Path, cap: f64, seeds: &str) -> PathBuf {

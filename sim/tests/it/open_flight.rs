@@ -9,7 +9,7 @@
 //! There PANOC's plans keep v_y just above v_max, so each next warm start has the velocity
 //! penalty active (curvature ~1e7), PANOC's Lipschitz estimate L is inflated, and its exit
 //! test ‖γ·FPR‖ < 1e-5 is met after 2 iterations with the obstacle's gradient unresolved
-//! (`planners/tests/open_stall.rs` pins one such instance; `open_panoc::backend` documents it).
+//! (`planners/tests/it/open_stall.rs` pins one such instance; `open_panoc::backend` documents it).
 //!
 //! Asserted: both flights reach the targets with every solve usable; native keeps the
 //! obstacle radius within 0.03 m (0.477 from an axis of radius 0.5); the OpEn flight comes

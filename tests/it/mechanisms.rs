@@ -8,7 +8,7 @@ use planners::obstacle::Obstacle;
 use planners::Scenario;
 use std::path::{Path, PathBuf};
 
-const SCEN: &str = include_str!("../experiments/scenarios/paper_3uav.toml");
+const SCEN: &str = include_str!("../../experiments/scenarios/paper_3uav.toml");
 
 /// The paper scenario capped at `cap` seconds, with `extra` appended.
 fn short(cap: f64, extra: &str) -> String {

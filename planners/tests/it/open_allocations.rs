@@ -8,12 +8,8 @@
 
 use planners::open_panoc::{OpenSettings, Panoc};
 
-#[path = "common/counting_alloc.rs"]
-mod counting_alloc;
-use counting_alloc::{solve_allocations_on_paper_instances, Counting};
+use crate::common::counting_alloc::{solve_allocations_on_paper_instances};
 
-#[global_allocator]
-static GLOBAL: Counting = Counting;
 
 #[test]
 fn open_solve_allocates_at_most_opens_one_workspace_on_the_paper_instances() {

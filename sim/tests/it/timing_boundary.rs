@@ -4,7 +4,7 @@
 //! centralized planner's joint time is at most the step's wall time. The solver-only time,
 //! where a planner has one, is within its UAV's compute time.
 
-mod common;
+use crate::common;
 
 use sim::runner::{run, Quiet, RunOptions};
 use sim::scenarios;

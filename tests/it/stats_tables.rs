@@ -7,7 +7,7 @@ use harness::shard::{merge, Shard};
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
-const SCEN: &str = include_str!("../experiments/scenarios/paper_3uav.toml");
+const SCEN: &str = include_str!("../../experiments/scenarios/paper_3uav.toml");
 
 fn write(dir: &Path, name: &str, text: &str) -> PathBuf {
     let p = dir.join(name);

@@ -1,6 +1,7 @@
 //! A counting global allocator for the allocation tests (`no_alloc.rs`, `open_allocations.rs`):
-//! each test binary installs it with `#[global_allocator]` and counts one closure's allocations.
-//! Counting is per thread, so each of those tests has its own binary and solves on one thread.
+//! the `it` test binary installs it as its `#[global_allocator]`, and a test counts one closure's
+//! allocations. Counting is per thread, so tests running in parallel on other threads of the
+//! binary do not enter the count; the counted solves run on the test's own thread.
 
 use std::alloc::{GlobalAlloc, Layout, System};
 use std::cell::Cell;

@@ -2,3 +2,4 @@
 #![allow(dead_code)]
 
 pub mod hs071;
+pub mod counting_alloc;

@@ -8,8 +8,8 @@ use std::process::{Command, Output, Stdio};
 use std::time::{Duration, Instant};
 
 const BIN: &str = env!("CARGO_BIN_EXE_swarmbench");
-const SCEN: &str = include_str!("../experiments/scenarios/paper_3uav.toml");
-const EXP: &str = include_str!("../experiments/paper_3uav.toml");
+const SCEN: &str = include_str!("../../experiments/scenarios/paper_3uav.toml");
+const EXP: &str = include_str!("../../experiments/paper_3uav.toml");
 const ROOT: &str = env!("CARGO_MANIFEST_DIR");
 
 /// An experiment file `dir/e.toml` (the only file in `dir`, so `report` and `list` can read

@@ -6,12 +6,8 @@
 
 use planners::solver::{Native, Settings};
 
-#[path = "common/counting_alloc.rs"]
-mod counting_alloc;
-use counting_alloc::{allocations, solve_allocations_on_paper_instances, Counting};
+use crate::common::counting_alloc::{allocations, solve_allocations_on_paper_instances};
 
-#[global_allocator]
-static GLOBAL: Counting = Counting;
 
 #[test]
 fn counter_sees_allocations() {

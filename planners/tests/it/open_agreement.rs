@@ -237,20 +237,20 @@ fn solve_all(make: impl Fn(usize) -> Box<dyn Backend>) {
 }
 
 #[test]
-#[ignore = "for callgrind instruction counts: cargo test --release -p planners --test open_agreement -- --ignored --exact callgrind_native"]
+#[ignore = "for callgrind instruction counts: cargo test --release -p planners --test it -- --ignored --exact open_agreement::callgrind_native"]
 fn callgrind_native() {
     solve_all(|dim| Box::new(Native::new(dim, Settings::default())));
 }
 
 #[test]
-#[ignore = "for callgrind instruction counts: cargo test --release -p planners --test open_agreement -- --ignored --exact callgrind_open"]
+#[ignore = "for callgrind instruction counts: cargo test --release -p planners --test it -- --ignored --exact open_agreement::callgrind_open"]
 fn callgrind_open() {
     solve_all(|dim| Box::new(Panoc::new(dim, OpenSettings::default())));
 }
 
 /// The settings sweep behind the defaults: max gap, instances above `REL_TOL`, median time.
 #[test]
-#[ignore = "settings sweep: cargo test --release -p planners --test open_agreement -- --ignored --exact settings_sweep"]
+#[ignore = "settings sweep: cargo test --release -p planners --test it -- --ignored --exact open_agreement::settings_sweep"]
 fn settings_sweep() {
     let all = instances();
     let mut out = Vec::new();

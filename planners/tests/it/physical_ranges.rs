@@ -6,7 +6,7 @@
 use planners::Scenario;
 use std::path::Path;
 
-const PAPER: &str = include_str!("../../experiments/scenarios/paper_3uav.toml");
+const PAPER: &str = include_str!("../../../experiments/scenarios/paper_3uav.toml");
 
 fn rejects(from: &str, to: &str, field: &str, range: &str) {
     assert!(PAPER.contains(from), "test bug: `{from}` not in the scenario");

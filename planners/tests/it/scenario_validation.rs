@@ -3,7 +3,7 @@
 use planners::{InputError, Scenario};
 use std::path::Path;
 
-const PAPER: &str = include_str!("../../experiments/scenarios/paper_3uav.toml");
+const PAPER: &str = include_str!("../../../experiments/scenarios/paper_3uav.toml");
 const FILE: &str = "paper_3uav_mutated.toml";
 
 fn load(text: &str) -> Result<Scenario, InputError> {

@@ -3,7 +3,7 @@
 //! `ipopt_isolation`, with stdout captured.)
 #![cfg(feature = "ipopt")]
 
-mod common;
+use crate::common;
 
 use common::hs071::{Hs071, F_STAR, START, X_STAR};
 use planners::ipopt::{solve, HessianMode, Options, Status};

@@ -6,7 +6,7 @@ use harness::scenario_gen::{check_guarantees, generate, FormationKind, GenSpec};
 use planners::Scenario;
 use std::path::Path;
 
-const PAPER: &str = include_str!("../experiments/scenarios/paper_3uav.toml");
+const PAPER: &str = include_str!("../../experiments/scenarios/paper_3uav.toml");
 
 fn flight(s: &Scenario, params: toml::Table) -> Summary {
     let mut p = sim::registry::planner("dnmpc", s, &params).unwrap();

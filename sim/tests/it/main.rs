@@ -1,0 +1,16 @@
+//! The sim crate's integration tests, one module per topic. One
+//! test binary per crate keeps the link count low: each `tests/*.rs` file would be its own
+//! binary linking the crate's whole dependency tree.
+
+mod common;
+mod closed_loop;
+mod external_apf_law;
+mod external_faults;
+mod external_planner;
+mod joint_plan_cost;
+mod luis_octave;
+mod open_flight;
+mod params_validation;
+mod protocol_schemas;
+mod quadrotor_flight;
+mod timing_boundary;
