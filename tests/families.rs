@@ -57,12 +57,12 @@ fn family_columns_survive_sharding_and_merging() {
 
     let shards = d.path().join("shards");
     for i in 0..2 {
-        let shard = Some(harness::shard::Shard { index: i, count: 2 });
+        let shard = Some(harness::results::shard::Shard { index: i, count: 2 });
         execute(&exp, &ExecuteOptions { out: shards.clone(), shard, ..Default::default() }).unwrap();
     }
     let dirs: Vec<PathBuf> = (0..2).map(|i| shards.join("fam").join(format!("shard-{i}-of-2"))).collect();
     let merged = d.path().join("merged");
-    assert_eq!(harness::shard::merge(&dirs, &merged).unwrap(), 6);
+    assert_eq!(harness::results::merge::merge(&dirs, &merged).unwrap(), 6);
     for file in ["summary.parquet", "steps.parquet"] {
         let (a, b) = (read(whole.join("fam").join(file)), read(merged.join(file)));
         assert_eq!(a.get_column_names(), b.get_column_names(), "{file}");
@@ -133,7 +133,7 @@ fn a_full_set_run_is_recorded_as_such_and_reported_complete() {
     assert_eq!(manifest["isolation"]["pinned_cpus"].as_array().unwrap().len() as u64, if workers > 1 { workers } else { 0 });
     // The report counts the full set's two runs as the complete experiment, not as a partial
     // folder of the one-instance set.
-    let text = harness::report::write_report(&exps, &results).unwrap();
+    let text = harness::render::report::write_report(&exps, &results).unwrap();
     assert!(!text.contains("Partial results"), "{text}");
     assert!(text.contains("2 instances of the `antipodal` family"), "{text}");
 }

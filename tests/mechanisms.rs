@@ -3,9 +3,9 @@
 
 use harness::execute::{execute, ExecuteOptions, Outcome};
 use harness::experiment::Experiment;
-use harness::runner::{run, Quiet, RunOptions};
 use planners::obstacle::Obstacle;
 use planners::Scenario;
+use sim::runner::{run, Quiet, RunOptions};
 use std::path::{Path, PathBuf};
 
 const SCEN: &str = include_str!("../experiments/scenarios/paper_3uav.toml");
@@ -123,7 +123,8 @@ fn resume_skips_finished_experiments_unless_forced() {
 
 #[test]
 fn three_merged_shards_equal_the_unsharded_result() {
-    use harness::shard::{merge, Shard};
+    use harness::results::merge::merge;
+    use harness::results::shard::Shard;
     use polars::prelude::*;
     let d = tempfile::tempdir().unwrap();
     write(d.path(), "s.toml", &short(0.3, ""));
@@ -140,7 +141,7 @@ fn three_merged_shards_equal_the_unsharded_result() {
     assert_eq!(merge(&dirs, &merged).unwrap(), 8);
     let read = |p: PathBuf| ParquetReader::new(std::fs::File::open(p).unwrap()).finish().unwrap();
     // Wall-time columns differ from run to run; everything else must be identical.
-    let timing = harness::compare_rows::TIMING_COLUMNS;
+    let timing = harness::results::compare_rows::TIMING_COLUMNS;
     for file in ["summary.parquet", "steps.parquet"] {
         let a = read(whole.join("sh").join(file));
         let b = read(merged.join(file));

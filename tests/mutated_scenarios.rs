@@ -1,8 +1,8 @@
 //! Property test: randomly mutated scenario files give an error or a valid run, never a panic.
 
-use harness::runner::{run, Quiet, RunOptions};
 use planners::Scenario;
 use proptest::prelude::*;
+use sim::runner::{run, Quiet, RunOptions};
 use std::path::Path;
 
 const PAPER: &str = include_str!("../experiments/scenarios/paper_3uav.toml");

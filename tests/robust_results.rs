@@ -59,11 +59,11 @@ fn complete(dir: &Path) -> String {
     let mut listed: Vec<String> = Vec::new();
     for f in files {
         let rel = f["path"].as_str().unwrap();
-        let (bytes, sha) = harness::manifest::sha256_file(&dir.join(rel)).unwrap_or_else(|e| panic!("{rel}: {e}"));
+        let (bytes, sha) = harness::results::manifest::sha256_file(&dir.join(rel)).unwrap_or_else(|e| panic!("{rel}: {e}"));
         assert_eq!((bytes, sha.as_str()), (f["bytes"].as_u64().unwrap(), f["sha256"].as_str().unwrap()), "{rel} differs from the manifest");
         listed.push(rel.to_string());
     }
-    let mut present: Vec<String> = harness::manifest::list_files(dir).unwrap().into_iter().map(|f| f.path).collect();
+    let mut present: Vec<String> = harness::results::manifest::list_files(dir).unwrap().into_iter().map(|f| f.path).collect();
     present.sort();
     listed.sort();
     assert_eq!(present, listed, "files not in the manifest in {}", dir.display());

@@ -1,9 +1,9 @@
 //! End to end: large swarms — neighbourhoods, obstacle culling, parallel solves, `gen`.
 
-use harness::metrics::{summarize, Summary};
-use harness::runner::{run, Quiet, RunOptions};
-use harness::scenario_gen::{check_guarantees, generate, FormationKind, GenSpec};
+use harness::experiment::scenario_gen::{check_guarantees, generate, FormationKind, GenSpec};
 use planners::Scenario;
+use sim::metrics::{summarize, Summary};
+use sim::runner::{run, Quiet, RunOptions};
 use std::path::Path;
 
 const PAPER: &str = include_str!("../experiments/scenarios/paper_3uav.toml");

@@ -3,7 +3,8 @@
 
 use harness::execute::{execute, ExecuteOptions};
 use harness::experiment::Experiment;
-use harness::shard::{merge, Shard};
+use harness::results::merge::merge;
+use harness::results::shard::Shard;
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 

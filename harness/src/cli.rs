@@ -2,9 +2,9 @@
 
 use crate::error::{Error, Result};
 use crate::execute::{execute, ExecuteOptions, Outcome};
+use crate::experiment::scenario_gen::{generate, FormationKind, GenSpec};
 use crate::experiment::Experiment;
-use crate::scenario_gen::{generate, FormationKind, GenSpec};
-use crate::stdout::{eprintln, println};
+use crate::platform::stdout::{eprintln, println};
 use clap::builder::RangedU64ValueParser;
 use clap::{Parser, Subcommand};
 use planners::nlp::{objective::Workspace, solve_instance, Instance};
@@ -55,7 +55,7 @@ enum Command {
         force: bool,
         /// Run only the I-th of N disjoint slices of the runs (0 <= I < N), into OUT/<name>/shard-I-of-N/.
         #[arg(long, value_name = "I/N")]
-        shard: Option<crate::shard::Shard>,
+        shard: Option<crate::results::shard::Shard>,
         /// Refuse experiments with external planners (programs run with your rights); also
         /// when the environment has SWARMBENCH_NO_EXTERNAL=1.
         #[arg(long)]
@@ -168,8 +168,8 @@ pub fn main() -> i32 {
             e.exit_code()
         }
     };
-    if crate::fault::armed() {
-        eprintln(&format!("swarmbench: fault injection: {} file operations", crate::fault::count()));
+    if crate::platform::fault::armed() {
+        eprintln(&format!("swarmbench: fault injection: {} file operations", crate::platform::fault::count()));
     }
     code
 }
@@ -177,13 +177,13 @@ pub fn main() -> i32 {
 fn dispatch(cmd: Command) -> Result<()> {
     match cmd {
         Command::Merge { dirs, out } => {
-            crate::paths::check_out_dir("--out", &out)?;
-            let n = crate::shard::merge(&dirs, &out)?;
+            crate::results::paths::check_out_dir("--out", &out)?;
+            let n = crate::results::merge::merge(&dirs, &out)?;
             println(&format!("merged {n} runs into {}", out.display()))
         }
         Command::Compare { a, b } => {
-            let tables = crate::compare_rows::compare_folders(&a, &b)?;
-            println(&crate::compare_rows::verdict(&a, &b, &tables)?)
+            let tables = crate::results::compare_rows::compare_folders(&a, &b)?;
+            println(&crate::results::compare_rows::verdict(&a, &b, &tables)?)
         }
         Command::Run { experiment, out, dump_instances, force, shard, no_external, jobs, full } => {
             let size = if full { crate::experiment::Size::Full } else { crate::experiment::Size::Reproduce };
@@ -242,11 +242,11 @@ fn dispatch(cmd: Command) -> Result<()> {
                     Err(err) => text += &format!("  {:<24} (invalid: {err})\n", f.display()),
                 }
             }
-            crate::stdout::print(&text)
+            crate::platform::stdout::print(&text)
         }
         Command::Solvers { cmd } => crate::solvers::command::dispatch(cmd),
         Command::Report { experiments, results } => {
-            crate::report::write_report(&experiments, &results)?;
+            crate::render::report::write_report(&experiments, &results)?;
             println(&format!("wrote {}", results.join("REPORT.md").display()))
         }
         Command::Gen {
@@ -266,11 +266,11 @@ fn dispatch(cmd: Command) -> Result<()> {
             out,
         } => {
             if let Some(path) = &out {
-                crate::paths::check_out_file("--out", path)?;
+                crate::results::paths::check_out_file("--out", path)?;
             }
             let uavs = uavs.unwrap_or(0);
             let text = match &family {
-                Some(kind) => crate::scenario_gen::generate_family(kind, &params, seed, instance, base.as_deref())?,
+                Some(kind) => crate::experiment::families::generate::generate_family(kind, &params, seed, instance, base.as_deref())?,
                 None => generate(&GenSpec {
                     uavs,
                     formation,
@@ -283,15 +283,15 @@ fn dispatch(cmd: Command) -> Result<()> {
                     time_cap_s: time_cap,
                 })?,
             };
-            if all_to_all && uavs > crate::scenario_gen::ALL_TO_ALL_MAX_UAVS {
+            if all_to_all && uavs > crate::experiment::scenario_gen::ALL_TO_ALL_MAX_UAVS {
                 eprintln(&format!(
                     "swarmbench gen: warning: {uavs} UAVs all-to-all: every step costs O(n²) = {:.1e} pair terms",
                     (uavs as f64).powi(2)
                 ));
             }
             match out {
-                Some(path) => crate::output::write_atomic(&path, text.as_bytes()),
-                None => crate::stdout::print(&text),
+                Some(path) => crate::results::output::write_atomic(&path, text.as_bytes()),
+                None => crate::platform::stdout::print(&text),
             }
         }
         Command::Solve { instance } => {

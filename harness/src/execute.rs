@@ -6,16 +6,17 @@
 //! `force` is set, so an interrupted `make reproduce` resumes where it stopped.
 
 use crate::error::{Error, Result};
-use crate::experiment::{Experiment, RunSpec};
-use crate::manifest::{self, Manifest, RunInfo};
-use crate::metrics::Summary;
-use crate::output::write_results;
-use crate::records::RunRecord;
-use crate::runner::{run, Observer, Quiet, RunOptions};
-use crate::shard::Shard;
+use crate::experiment::runs::RunSpec;
+use crate::experiment::Experiment;
+use crate::results::manifest::{self, Manifest, RunInfo};
+use crate::results::output::write_results;
+use crate::results::shard::Shard;
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use rayon::prelude::*;
+use sim::metrics::Summary;
+use sim::records::RunRecord;
 use sim::registry;
+use sim::runner::{run, Observer, Quiet, RunOptions};
 use std::path::{Path, PathBuf};
 use std::sync::Mutex;
 use std::time::{Duration, Instant};
@@ -34,7 +35,7 @@ pub struct ExecuteOptions {
     /// Run only this disjoint slice of the experiment's runs, into `shard-I-of-N/`.
     pub shard: Option<Shard>,
     /// Runs in flight at once for a `parallel = true` experiment (`None`: one per CPU; 1:
-    /// serial). Each is pinned to its own CPU ([`crate::cpu_pinning`]).
+    /// serial). Each is pinned to its own CPU ([`crate::platform::cpu_pinning`]).
     pub jobs: Option<usize>,
 }
 
@@ -95,7 +96,7 @@ impl Observer for InstanceDump {
         for (i, inst) in planner.last_instances().iter().enumerate() {
             let path = self.dir.join(format!("step{step:05}_uav{i}.json"));
             let text = serde_json::to_string_pretty(inst).map_err(|e| sim::Error::Run(e.to_string()))?;
-            crate::output::write_atomic(&path, text.as_bytes()).map_err(|e| sim::Error::Run(e.to_string()))?;
+            crate::results::output::write_atomic(&path, text.as_bytes()).map_err(|e| sim::Error::Run(e.to_string()))?;
         }
         Ok(())
     }
@@ -121,7 +122,7 @@ fn run_one(
     };
     record.sweep = spec.sweep.clone();
     record.run_index = k;
-    record.peak_rss_bytes = crate::rss::peak_rss_bytes();
+    record.peak_rss_bytes = crate::platform::rss::peak_rss_bytes();
     Ok((record, t0.elapsed().as_secs_f64()))
 }
 
@@ -137,10 +138,10 @@ pub fn execute(exp: &Experiment, opts: &ExecuteOptions) -> Result<Outcome> {
         exp.runs.iter().enumerate().filter(|(k, _)| opts.shard.as_ref().is_none_or(|s| s.contains(*k))).collect();
     let fp = fingerprint(exp);
     // Names, --out, lock and writability are checked before any run starts; results go into
-    // a staging folder that replaces `dir` as one unit (crate::staging).
-    crate::paths::check_labels(exp)?;
-    crate::paths::check_out_dir("--out", &opts.out)?;
-    let stage = crate::staging::Staging::begin(&dir, opts.shard)?;
+    // a staging folder that replaces `dir` as one unit (crate::results::staging).
+    crate::results::paths::check_labels(exp)?;
+    crate::results::paths::check_out_dir("--out", &opts.out)?;
+    let stage = crate::results::staging::Staging::begin(&dir, opts.shard)?;
     if !opts.force && opts.dump_instances.is_none() && stage.up_to_date(&fp) {
         return Ok(Outcome::UpToDate);
     }
@@ -158,16 +159,16 @@ pub fn execute(exp: &Experiment, opts: &ExecuteOptions) -> Result<Outcome> {
         progress.tick(&spec.label);
         r
     };
-    // Parallel runs go one per CPU, each pinned to its own (crate::cpu_pinning): the timing
+    // Parallel runs go one per CPU, each pinned to its own (crate::platform::cpu_pinning): the timing
     // columns of two runs never come from one time-sliced core.
     let pool = if exp.parallel && selected.len() > 1 {
-        crate::cpu_pinning::pinned_pool(opts.jobs).map_err(Error::io("starting the pinned run workers".to_string()))?
+        crate::platform::cpu_pinning::pinned_pool(opts.jobs).map_err(Error::io("starting the pinned run workers".to_string()))?
     } else {
         None
     };
     let (results, isolation): (Vec<Result<(RunRecord, f64)>>, _) = match pool {
         Some((pool, isolation)) => (pool.install(|| selected.par_iter().map(|(k, s)| body((*k, *s))).collect()), isolation),
-        None => (selected.iter().map(|(k, s)| body((*k, *s))).collect(), crate::cpu_pinning::Isolation::serial()),
+        None => (selected.iter().map(|(k, s)| body((*k, *s))).collect(), crate::platform::cpu_pinning::Isolation::serial()),
     };
     progress.bar.finish_and_clear();
     let mut runs = Vec::with_capacity(results.len());
@@ -213,14 +214,14 @@ pub fn execute(exp: &Experiment, opts: &ExecuteOptions) -> Result<Outcome> {
     let scenarios: Vec<_> = selected.iter().map(|(_, r)| r.scenario.clone()).collect();
     let families: Vec<_> = selected.iter().map(|(_, r)| r.family.clone()).collect();
     let summaries = write_results(stage.path(), &exp.name, &exp.description, &scenarios, &runs, &families)?;
-    crate::experiment_figures::write(stage.path(), exp, &scenarios, &runs, &summaries)?;
+    crate::render::experiment_figures::write(stage.path(), exp, &scenarios, &runs, &summaries)?;
     if exp.family.is_some() {
-        let rows = crate::output::summary_rows(&summaries, &families);
+        let rows = crate::results::output::summary_rows(&summaries, &families);
         let sweep = exp.sweep.as_ref().map(|s| s.column());
-        crate::family_figures::write(stage.path(), &exp.name, &rows, sweep, &crate::stats::Settings::default())?;
+        crate::render::family_figures::write(stage.path(), &exp.name, &rows, sweep, &crate::stats::Settings::default())?;
     }
     if exp.export_trajectories {
-        crate::trajectory_export::write(&stage.path().join("export"), &scenarios, &runs)?;
+        crate::render::trajectory_export::write(&stage.path().join("export"), &scenarios, &runs)?;
     }
     stage.commit(&manifest)?;
     Ok(Outcome::Ran(summaries))

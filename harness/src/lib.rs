@@ -1,36 +1,29 @@
 //! # harness — runs planners in closed loop and reports on them
 //!
-//! [`experiment`] reads an experiment file (a scenario and the planners to run on it), and
-//! [`execute`] flies each run through the one closed loop of the `sim` crate (runner, plant,
-//! communication model, records and metrics, re-exported here under their own names);
-//! [`tables`] and [`output`] write CSV, Parquet, Markdown and the [`manifest`], [`figures`]
-//! draws the PNG/SVG figures, [`report`] writes REPORT.md, and [`cli`] is the `swarmbench`
-//! command line.
+//! The crate follows the pipeline of one `swarmbench run`:
+//!
+//! - [`experiment`] reads an experiment file (a scenario, its family and sweep, the planners to
+//!   run on it) and expands it into runs;
+//! - [`execute`] flies each run through the one closed loop of the `sim` crate
+//!   (`sim::runner`);
+//! - [`results`] writes the runs' rows as CSV, Parquet and Markdown into an all-or-nothing
+//!   results folder with its manifest, and merges and compares such folders;
+//! - [`render`] draws the figures and writes REPORT.md and the trajectory exports;
+//! - [`stats`] holds the outcome rates and paired comparisons the tables and report share;
+//! - [`solvers`] is the solver-backend comparison (`swarmbench solvers ...`);
+//! - [`platform`] holds the process-level services: CPU pinning, peak RSS, fault injection and
+//!   the standard streams;
+//! - [`cli`] is the `swarmbench` command line.
 
 pub mod cli;
-pub mod compare_rows;
-pub mod cpu_pinning;
 pub mod error;
 pub mod execute;
 pub mod experiment;
-pub mod experiment_figures;
-pub mod families;
-pub mod family_figures;
-pub mod fault;
-pub mod figures;
-pub mod lock;
-pub mod manifest;
-pub mod output;
-pub mod paths;
-pub mod report;
-pub mod rss;
-pub mod scenario_gen;
-pub mod shard;
+pub mod platform;
+pub mod render;
+pub mod results;
 pub mod solvers;
-pub mod staging;
 pub mod stats;
-pub mod stdout;
-pub mod tables;
-pub mod trajectory_export;
 
-pub use sim::{comm, metrics, outcome, plant, records, registry, runner};
+#[cfg(test)]
+mod module_graph;

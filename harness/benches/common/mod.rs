@@ -4,12 +4,12 @@
 
 #![allow(dead_code)]
 
-use harness::runner::{run, Quiet, RunOptions};
 use planners::geometry::horizontal_distance;
 use planners::nlp::Instance;
 use planners::obstacle::{snapshots, Obstacle, ObstacleSnapshot};
 use planners::trajectory::Trajectory;
 use planners::{Complexity, NeighbourInfo, Observation, Planner, Scenario, UavPlan, UavState};
+use sim::runner::{run, Quiet, RunOptions};
 use std::path::Path;
 
 pub const DATA: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/../planners/tests/data/paper_3uav_instances");
@@ -87,7 +87,7 @@ impl Planner for Recorder<'_> {
 }
 
 /// UAV 1's DNMPC instances at [`PHASES`] of the paper flight flown with M segments (the
-/// closed loop of `harness::runner::run`, DNMPC with default parameters), with each one's
+/// closed loop of `sim::runner::run`, DNMPC with default parameters), with each one's
 /// distance to the nearest obstacle axis and to its target, for the record.
 pub fn paper_instances(segments: usize) -> Vec<(&'static str, Instance)> {
     let mut s = scenario("paper_3uav.toml");

@@ -4,7 +4,7 @@ use super::config::Config;
 use super::instance_set::{self, InstanceSet};
 use super::record::{self, SolveRecord};
 use crate::error::{Error, Result};
-use crate::stdout::{eprintln, println};
+use crate::platform::stdout::{eprintln, println};
 use clap::builder::RangedU64ValueParser;
 use clap::Subcommand;
 use std::path::{Path, PathBuf};
@@ -80,9 +80,9 @@ fn write_comparison(
     peers: Vec<serde_json::Value>,
     started: Instant,
 ) -> Result<()> {
-    let stage = crate::staging::Staging::begin(out, None)?;
+    let stage = crate::results::staging::Staging::begin(out, None)?;
     let lines = super::compare::write(stage.path(), set, rows, config, &peers)?;
-    let set_manifest = crate::manifest::sha256_file(&set.dir.join("manifest.json")).map(|(_, h)| h).unwrap_or_default();
+    let set_manifest = crate::results::manifest::sha256_file(&set.dir.join("manifest.json")).map(|(_, h)| h).unwrap_or_default();
     let manifest = serde_json::json!({
         "kind": "solver comparison",
         "config_file": config.file.display().to_string(),
@@ -127,7 +127,7 @@ pub fn dispatch(cmd: SolversCommand) -> Result<()> {
             println(&format!("{} of {n} dumped instances into {}", kept.len(), out.display()))
         }
         SolversCommand::Run { instances, config, out, limit, repeats } => {
-            crate::paths::check_out_dir("--out", &out)?;
+            crate::results::paths::check_out_dir("--out", &out)?;
             let mut config = Config::load(&config)?;
             if let Some(r) = repeats {
                 config.repeats = r;
@@ -145,7 +145,7 @@ pub fn dispatch(cmd: SolversCommand) -> Result<()> {
             write_comparison(&out, &set, &config, rows, Vec::new(), started)
         }
         SolversCommand::Compare { instances, config, runs, out } => {
-            crate::paths::check_out_dir("--out", &out)?;
+            crate::results::paths::check_out_dir("--out", &out)?;
             let config = Config::load(&config)?;
             let mut set = InstanceSet::load(&instances)?;
             let mut rows = Vec::new();

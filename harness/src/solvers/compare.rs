@@ -3,7 +3,7 @@
 //! group of instances (all, each category, each M) and backend, success rate, objective gaps,
 //! iterations, evaluations and solve times with their shifted geometric means
 //! ([`super::stats`]); and the performance profile of solve time
-//! ([`crate::figures::performance_profile`]). Rows of peers outside Rust (same CSV columns,
+//! ([`crate::render::figures::performance_profile`]). Rows of peers outside Rust (same CSV columns,
 //! [`super::record`]) are merged in like any backend's.
 
 use super::config::Config;
@@ -12,12 +12,13 @@ use super::record::SolveRecord;
 use super::solve::median;
 use super::stats::{relative_gap, relative_to_best, shifted_geometric_mean, worse};
 use crate::error::{Error, Result};
-use crate::figures::performance_profile::{self, ProfileInput};
-use crate::output::write_file;
-use crate::tables::{fmt_num, markdown, Cell, Row};
+use crate::render::figures::performance_profile::{self, ProfileInput};
+use crate::results::output::write_file;
+use crate::results::tables::{fmt_num, markdown};
 use planners::cost::Need;
 use planners::nlp::objective::{evaluate, Workspace};
 use planners::nlp::Instance;
+use sim::cell::{Cell, Row};
 use std::collections::BTreeMap;
 use std::path::Path;
 
@@ -353,11 +354,11 @@ pub fn write(
         return Err(Error::Run("no solve rows to compare".into()));
     }
     let lines = summarize(&set.entries, &table, config);
-    let mut df = crate::tables::frame(&comparison_rows(&set.entries, &table, config))?;
-    write_file(&dir.join("comparison.csv"), &crate::tables::csv_bytes(&mut df)?)?;
+    let mut df = crate::results::tables::frame(&comparison_rows(&set.entries, &table, config))?;
+    write_file(&dir.join("comparison.csv"), &crate::results::tables::csv_bytes(&mut df)?)?;
     let srows: Vec<Row> = lines.iter().map(|l| l.row(&table.backends[0])).collect();
-    let mut df = crate::tables::frame(&srows)?;
-    write_file(&dir.join("summary.csv"), &crate::tables::csv_bytes(&mut df)?)?;
+    let mut df = crate::results::tables::frame(&srows)?;
+    write_file(&dir.join("summary.csv"), &crate::results::tables::csv_bytes(&mut df)?)?;
     write_file(&dir.join("summary.md"), summary_md(set, &table, config, &lines, peers).as_bytes())?;
     let inputs: Vec<ProfileInput> = table
         .backends

@@ -5,14 +5,14 @@
 //! Layout of a set folder: `index.csv`, `manifest.json` and `SOURCE/RUN/stepSSSSS_uavI.json`,
 //! where SOURCE is the experiment and RUN the dump folder (`<planner label>_<run index>`). The
 //! instance id is that path without `.json`. The folder is written all-or-nothing through
-//! [`crate::staging`], and loading verifies its manifest, so a solver comparison never runs on
+//! [`crate::results::staging`], and loading verifies its manifest, so a solver comparison never runs on
 //! a half-copied set.
 
 use super::category::{categorize, geometry, Category};
 use super::csv_file::{bad, plain_field, CsvFile};
 use crate::error::{Error, Result};
-use crate::tables::{Cell, Row};
 use planners::nlp::Instance;
+use sim::cell::{Cell, Row};
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
@@ -131,15 +131,15 @@ pub fn thin(entries: Vec<(Entry, PathBuf)>, max: Option<usize>) -> Vec<(Entry, P
 
 /// Writes the set folder `out` (all-or-nothing): the instance files, `index.csv`, manifest.
 pub fn write(out: &Path, entries: &[(Entry, PathBuf)], dumps: &Path) -> Result<()> {
-    crate::paths::check_out_dir("--out", out)?;
-    let stage = crate::staging::Staging::begin(out, None)?;
+    crate::results::paths::check_out_dir("--out", out)?;
+    let stage = crate::results::staging::Staging::begin(out, None)?;
     for (e, file) in entries {
         let bytes = std::fs::read(file).map_err(Error::io(format!("reading {}", file.display())))?;
-        crate::output::write_file(&stage.path().join(format!("{}.json", e.id)), &bytes)?;
+        crate::results::output::write_file(&stage.path().join(format!("{}.json", e.id)), &bytes)?;
     }
     let rows: Vec<Row> = entries.iter().map(|(e, _)| e.row()).collect();
-    let mut df = crate::tables::frame(&rows)?;
-    crate::output::write_file(&stage.path().join("index.csv"), &crate::tables::csv_bytes(&mut df)?)?;
+    let mut df = crate::results::tables::frame(&rows)?;
+    crate::results::output::write_file(&stage.path().join("index.csv"), &crate::results::tables::csv_bytes(&mut df)?)?;
     let mut counts: BTreeMap<String, usize> = BTreeMap::new();
     for (e, _) in entries {
         *counts.entry(format!("{} M={}", e.category.tag(), e.segments)).or_default() += 1;
@@ -165,7 +165,7 @@ pub struct InstanceSet {
 impl InstanceSet {
     /// Reads `dir/index.csv` and every instance it lists, after verifying the set's manifest.
     pub fn load(dir: &Path) -> Result<Self> {
-        crate::manifest::verify(dir).map_err(|e| bad(dir, "--instances", format!("not a complete instance set: {e}")))?;
+        crate::results::manifest::verify(dir).map_err(|e| bad(dir, "--instances", format!("not a complete instance set: {e}")))?;
         let index = CsvFile::read(&dir.join("index.csv"), &["instance", "source", "run", "step", "uav", "segments", "category"])?;
         let mut entries = Vec::new();
         let mut instances = Vec::new();

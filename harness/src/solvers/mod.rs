@@ -10,7 +10,7 @@
 //! - [`compare`], [`stats`]: objectives relative to the best, shifted geometric means,
 //!   success rates and the performance profile (`solvers compare` merges peers' rows in).
 //!
-//! Output folders are written all-or-nothing with a manifest ([`crate::staging`]).
+//! Output folders are written all-or-nothing with a manifest ([`crate::results::staging`]).
 
 pub mod category;
 pub mod command;
@@ -24,21 +24,21 @@ pub mod stats;
 
 /// The 1-, 5- and 15-minute load averages (timings on a shared machine need them).
 pub fn load_average() -> String {
-    crate::manifest::load_average().map_or_else(|| "unknown".into(), |l| l.map(|x| format!("{x:.2}")).join(" "))
+    crate::results::manifest::load_average().map_or_else(|| "unknown".into(), |l| l.map(|x| format!("{x:.2}")).join(" "))
 }
 
 /// What produced an output folder: the fields every results manifest carries.
 pub fn provenance() -> serde_json::Value {
-    let (git_revision, git_dirty) = crate::manifest::git_revision();
+    let (git_revision, git_dirty) = crate::results::manifest::git_revision();
     serde_json::json!({
         "command": std::env::args().collect::<Vec<_>>(),
         "swarmbench_version": env!("CARGO_PKG_VERSION"),
         "git_revision": git_revision,
         "git_dirty": git_dirty,
-        "crates": crate::manifest::crate_versions(),
-        "build_profile": crate::manifest::build_profile(),
-        "machine": crate::manifest::machine(),
-        "date_utc": crate::manifest::now_utc(),
+        "crates": crate::results::manifest::crate_versions(),
+        "build_profile": crate::results::manifest::build_profile(),
+        "machine": crate::results::manifest::machine(),
+        "date_utc": crate::results::manifest::now_utc(),
         "load_average": load_average(),
     })
 }

@@ -10,8 +10,8 @@
 
 use super::csv_file::{bad, format_point, CsvFile};
 use crate::error::Result;
-use crate::tables::{Cell, Row};
 use planners::solver::Outcome;
+use sim::cell::{Cell, Row};
 use std::path::Path;
 
 /// The statuses a row may carry; `converged` and `stagnated` count as a reported success.
@@ -103,6 +103,6 @@ pub fn read(path: &Path) -> Result<Vec<SolveRecord>> {
 /// The rows as CSV bytes (the tables' one CSV writer).
 pub fn csv(rows: &[SolveRecord]) -> Result<Vec<u8>> {
     let rows: Vec<Row> = rows.iter().map(SolveRecord::row).collect();
-    let mut df = crate::tables::frame(&rows)?;
-    Ok(crate::tables::csv_bytes(&mut df)?)
+    let mut df = crate::results::tables::frame(&rows)?;
+    Ok(crate::results::tables::csv_bytes(&mut df)?)
 }

@@ -1,6 +1,6 @@
 //! The comparison's statistics: shifted geometric means as qpbenchmark reports them, and
 //! objectives relative to the best found. (Performance-profile ratios are in
-//! [`crate::figures::performance_profile`], which the scenario-family figures share.)
+//! [`crate::render::figures::performance_profile`], which the scenario-family figures share.)
 
 /// The shifted geometric mean of non-negative values, exp(mean ln(v + sh)) − sh.
 ///

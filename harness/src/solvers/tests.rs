@@ -33,12 +33,12 @@ fn instances_run_and_compare_end_to_end() {
     let index = CsvFile::read(&set.join("index.csv"), &[]).unwrap();
     let tags: Vec<String> = index.records().map(|r| r.str("category").unwrap().to_string()).collect();
     assert_eq!(tags, ["start", "obstacles", "near_target"]);
-    crate::manifest::verify(&set).unwrap();
+    crate::results::manifest::verify(&set).unwrap();
 
     let out = d.path().join("rust");
     dispatch(SolversCommand::Run { instances: set.clone(), config: config(d.path()), out: out.clone(), limit: None, repeats: None })
         .unwrap();
-    let m = crate::manifest::verify(&out).unwrap();
+    let m = crate::results::manifest::verify(&out).unwrap();
     assert_eq!(m["backends"][0]["label"], "native");
     for f in ["runs.csv", "comparison.csv", "summary.csv", "summary.md", "performance_profile.png", "performance_profile.svg"] {
         assert!(out.join(f).is_file(), "{f} missing");
@@ -85,7 +85,7 @@ fn instances_run_and_compare_end_to_end() {
         out: merged.clone(),
     })
     .unwrap();
-    let m = crate::manifest::verify(&merged).unwrap();
+    let m = crate::results::manifest::verify(&merged).unwrap();
     assert_eq!(m["peers"][0]["peer"], "test");
     let cmp = CsvFile::read(&merged.join("comparison.csv"), &[]).unwrap();
     let flagged: Vec<(String, String)> = cmp

@@ -10,7 +10,7 @@
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
-use crate::metrics::median;
+use sim::metrics::median;
 
 /// Quantile of sorted values with linear interpolation between order statistics (NumPy's
 /// default `method="linear"`, Hyndman & Fan type 7).

@@ -3,7 +3,7 @@
 //! back from `summary.parquet`), with whichever of the key columns exist, so the same code
 //! serves experiments with or without sweeps, scenario families and instances.
 
-use crate::tables::{Cell, Row};
+use sim::cell::{Cell, Row};
 
 /// The columns that say which scenario instance a run flew, in key order, when present:
 /// a scenario family and the instance's index in it.

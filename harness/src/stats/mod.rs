@@ -16,8 +16,8 @@ pub mod paired;
 pub mod wilcoxon;
 pub mod wilson;
 
-use crate::tables::Row;
 use serde::Serialize;
+use sim::cell::Row;
 
 /// The settings every interval and test uses; written to manifest.json.
 #[derive(Debug, Clone, PartialEq, Serialize)]

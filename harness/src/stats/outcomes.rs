@@ -4,7 +4,7 @@
 
 use super::groups::{groups, planners, text, value, Layout};
 use super::wilson::wilson_interval;
-use crate::tables::{Cell, Row};
+use sim::cell::{Cell, Row};
 use sim::outcome::Outcome;
 
 /// The columns after the group columns, in order.

@@ -18,8 +18,8 @@ use super::bootstrap::median_interval;
 use super::groups::{groups, number, planners, text, value, values_of, Layout};
 use super::wilcoxon::signed_rank;
 use super::Settings;
-use crate::metrics::median;
-use crate::tables::{Cell, Row};
+use sim::cell::{Cell, Row};
+use sim::metrics::median;
 
 /// Whether a lower or a higher value of a metric is better (the `better` column).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]

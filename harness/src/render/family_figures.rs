@@ -1,0 +1,271 @@
+//! The figures of an experiment flown over a scenario family: distributions instead of single
+//! flights. Drawn from the summary rows (one per run), the same rows `outcomes.csv` and
+//! `paired.csv` are computed from, so figures and tables cannot disagree.
+//!
+//! - Without a sweep: box plots of the headline metrics per planner (`family_costs`,
+//!   `family_separations`, `family_time`), success-rate bars with Wilson intervals
+//!   (`family_success`), and a performance profile of the per-UAV compute time
+//!   (`family_compute_profile`, Dolan & Moré 2002).
+//! - With a sweep: the median of each headline metric over the instances against the swept
+//!   value, one line per planner with its bootstrap interval as a band (`family_sweep`), and
+//!   the success rate against the swept value with Wilson bands (`family_success_sweep`; for
+//!   `random_transitions` swept over the swarm size, the success-rate curve of Luis &
+//!   Schoellig's evaluation).
+
+use crate::error::Result;
+use crate::render::figures::panel::Scale;
+use crate::render::figures::performance_profile::{self, ProfileInput};
+use crate::render::figures::{band_lines, box_plots, rate_bars, BandPanel, BandPoint, BandSeries, BoxGroup, BoxPanel, RateBar};
+use crate::stats::bootstrap::median_interval;
+use crate::stats::groups::{number, planners, text, value};
+use crate::stats::wilson::wilson_interval;
+use crate::stats::Settings;
+use sim::cell::Row;
+use std::path::{Path, PathBuf};
+
+/// A plotted summary column: its axis label (with unit) and scale.
+struct Metric {
+    column: &'static str,
+    label: &'static str,
+    scale: Scale,
+    /// Only runs that reached their targets have a meaningful value (time to goal).
+    reached_only: bool,
+}
+
+const fn metric(column: &'static str, label: &'static str, scale: Scale, reached_only: bool) -> Metric {
+    Metric { column, label, scale, reached_only }
+}
+
+const COSTS: &[Metric] = &[
+    metric("avg_trajectory_cost", "average trajectory cost (broadcasts seen)", Scale::Linear, false),
+    metric("avg_joint_plan_cost", "average trajectory cost (joint plan)", Scale::Linear, false),
+    metric("rms_formation_error", "RMS formation error (m)", Scale::Linear, false),
+];
+const SEPARATIONS: &[Metric] = &[
+    metric("min_inter_uav_distance", "minimum inter-UAV distance (m)", Scale::Linear, false),
+    metric("min_obstacle_distance", "minimum distance to an obstacle axis (m)", Scale::Linear, false),
+];
+const TIME: &[Metric] = &[
+    metric("median_step_time_s", "median compute time per UAV and step (s)", Scale::Log, false),
+    metric("t_final_s", "time to goal, runs that reached (s)", Scale::Linear, true),
+];
+
+/// Whether the run's outcome is `success`.
+fn succeeded(row: &Row) -> bool {
+    value(row, "outcome").map(text).as_deref() == Some("success")
+}
+
+fn reached(row: &Row) -> bool {
+    value(row, "reached").map(text).as_deref() == Some("true")
+}
+
+/// The metric's finite values over `rows`.
+fn values<'a>(rows: impl Iterator<Item = &'a Row>, m: &Metric) -> Vec<f64> {
+    rows.filter(|r| !m.reached_only || reached(r)).map(|r| number(r, m.column)).filter(|x| x.is_finite()).collect()
+}
+
+fn of_planner<'a>(rows: &'a [Row], planner: &str) -> impl Iterator<Item = &'a Row> + use<'a> {
+    let planner = planner.to_string();
+    rows.iter().filter(move |r| value(r, "planner").map(text).as_deref() == Some(planner.as_str()))
+}
+
+/// The sweep value of a row as a number (NaN if it has none or it is not numeric).
+fn sweep_x(row: &Row, column: &str) -> f64 {
+    number(row, column)
+}
+
+/// The performance profile of the median per-UAV compute time over the instances: a run that
+/// did not succeed counts as a failure (Dolan & Moré's r_M), so the profile's plateau is the
+/// planner's success rate.
+fn compute_profile(dir: &Path, title: &str, rows: &[Row], labels: &[String]) -> Result<Vec<PathBuf>> {
+    let key = |r: &Row| (value(r, "instance").map(text).unwrap_or_default(), value(r, "seed").map(text).unwrap_or_default());
+    let mut keys: Vec<(String, String)> = rows.iter().map(key).collect();
+    keys.sort();
+    keys.dedup();
+    let series: Vec<ProfileInput> = labels
+        .iter()
+        .map(|l| ProfileInput {
+            label: l.clone(),
+            values: keys
+                .iter()
+                .map(|k| of_planner(rows, l).find(|r| &key(r) == k).filter(|r| succeeded(r)).map(|r| number(r, "median_step_time_s")))
+                .collect(),
+        })
+        .collect();
+    performance_profile::draw(&dir.join("family_compute_profile"), title, "median compute time per UAV", &series)
+}
+
+/// Writes the family figures of `rows` into `dir` (nothing if the rows hold no family).
+pub fn write(dir: &Path, title: &str, rows: &[Row], sweep_column: Option<&str>, settings: &Settings) -> Result<Vec<PathBuf>> {
+    let family = rows.iter().find_map(|r| value(r, "family").map(text)).filter(|f| !f.is_empty());
+    let Some(family) = family else { return Ok(Vec::new()) };
+    let labels = planners(rows);
+    let instances = {
+        let mut v: Vec<String> = rows.iter().filter_map(|r| value(r, "instance").map(text)).collect();
+        v.sort();
+        v.dedup();
+        v.len()
+    };
+    let mut out = Vec::new();
+    match sweep_column.filter(|c| rows.iter().any(|r| sweep_x(r, c).is_finite())) {
+        None => {
+            let caption = |what: &str| format!("{title}: {what} over {instances} {family} instances");
+            for (name, metrics, what) in
+                [("family_costs", COSTS, "costs"), ("family_separations", SEPARATIONS, "separations"), ("family_time", TIME, "time")]
+            {
+                let panels: Vec<BoxPanel> = metrics
+                    .iter()
+                    .map(|m| BoxPanel {
+                        y_label: m.label.into(),
+                        y_scale: m.scale,
+                        groups: labels.iter().map(|l| BoxGroup { label: l.clone(), values: values(of_planner(rows, l), m) }).collect(),
+                    })
+                    .collect();
+                out.extend(box_plots(&dir.join(name), &caption(what), "planner", &panels)?);
+            }
+            let bars: Vec<RateBar> = labels
+                .iter()
+                .map(|l| {
+                    let runs: Vec<&Row> = of_planner(rows, l).collect();
+                    let k = runs.iter().filter(|r| succeeded(r)).count();
+                    let (lo, hi) = wilson_interval(k as u64, runs.len() as u64, settings.confidence);
+                    RateBar { label: l.clone(), count: k, trials: runs.len(), lo, hi }
+                })
+                .collect();
+            out.extend(compute_profile(dir, &caption("per-UAV compute time"), rows, &labels)?);
+            let pct = (100.0 * settings.confidence).round();
+            out.extend(rate_bars(
+                &dir.join("family_success"),
+                &caption(&format!("success rate, Wilson {pct} % intervals")),
+                "planner",
+                "success rate (%)",
+                &bars,
+            )?);
+        }
+        Some(col) => {
+            let mut xs: Vec<f64> = rows.iter().map(|r| sweep_x(r, col)).filter(|x| x.is_finite()).collect();
+            xs.sort_by(f64::total_cmp);
+            xs.dedup();
+            let at = |l: &str, x: f64| -> Vec<&Row> { of_planner(rows, l).filter(|r| sweep_x(r, col) == x).collect() };
+            let band_of = |m: &Metric| BandPanel {
+                y_label: format!("{} (median)", m.label),
+                y_scale: m.scale,
+                series: labels
+                    .iter()
+                    .map(|l| BandSeries {
+                        name: l.clone(),
+                        points: xs
+                            .iter()
+                            .filter_map(|&x| {
+                                let v = values(at(l, x).into_iter(), m);
+                                (!v.is_empty()).then(|| {
+                                    let (mid, lo, hi) =
+                                        median_interval(&v, settings.bootstrap_resamples, settings.confidence, settings.bootstrap_seed);
+                                    BandPoint { x, mid, lo, hi }
+                                })
+                            })
+                            .collect(),
+                    })
+                    .collect(),
+            };
+            let x_label = crate::render::experiment_figures::axis_label(col);
+            let panels: Vec<BandPanel> = [&COSTS[0], &TIME[0], &SEPARATIONS[0]].into_iter().map(band_of).collect();
+            out.extend(band_lines(
+                &dir.join("family_sweep"),
+                &format!(
+                    "{title}: medians over {instances} {family} instances, bootstrap {}% bands",
+                    (100.0 * settings.confidence).round()
+                ),
+                &x_label,
+                Scale::Linear,
+                &panels,
+            )?);
+            let rate = BandPanel {
+                y_label: "success rate (%)".into(),
+                y_scale: Scale::Linear,
+                series: labels
+                    .iter()
+                    .map(|l| BandSeries {
+                        name: l.clone(),
+                        points: xs
+                            .iter()
+                            .filter_map(|&x| {
+                                let runs = at(l, x);
+                                (!runs.is_empty()).then(|| {
+                                    let k = runs.iter().filter(|r| succeeded(r)).count();
+                                    let (lo, hi) = wilson_interval(k as u64, runs.len() as u64, settings.confidence);
+                                    BandPoint { x, mid: 100.0 * k as f64 / runs.len() as f64, lo: 100.0 * lo, hi: 100.0 * hi }
+                                })
+                            })
+                            .collect(),
+                    })
+                    .collect(),
+            };
+            out.extend(band_lines(
+                &dir.join("family_success_sweep"),
+                &format!("{title}: success rate over {family} instances, Wilson {}% bands", (100.0 * settings.confidence).round()),
+                &x_label,
+                Scale::Linear,
+                &[rate],
+            )?);
+        }
+    }
+    Ok(out)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use sim::cell::Cell;
+
+    fn row(planner: &str, instance: i64, uavs: Option<f64>, outcome: &str, cost: f64) -> Row {
+        let mut r: Row = vec![
+            ("planner".into(), Cell::Str(planner.into())),
+            ("family".into(), Cell::Str("paper_layouts".into())),
+            ("instance".into(), Cell::I64(instance)),
+            ("seed".into(), Cell::I64(0)),
+            ("outcome".into(), Cell::Str(outcome.into())),
+            ("reached".into(), Cell::Bool(outcome == "success")),
+            ("avg_trajectory_cost".into(), Cell::F64(cost)),
+            ("median_step_time_s".into(), Cell::F64(1e-5 * cost)),
+            ("t_final_s".into(), Cell::F64(20.0 + cost)),
+        ];
+        if let Some(n) = uavs {
+            r.push(("uavs".into(), Cell::F64(n)));
+        }
+        r
+    }
+
+    #[test]
+    fn a_family_gets_distributions_rates_and_a_profile_and_a_swept_family_its_bands() {
+        let d = tempfile::tempdir().unwrap();
+        let rows: Vec<Row> = (0..6)
+            .flat_map(|k| [row("a", k, None, "success", 1.0 + k as f64), row("b", k, None, if k < 2 { "timeout" } else { "success" }, 2.0)])
+            .collect();
+        let files = write(d.path(), "t", &rows, None, &Settings::default()).unwrap();
+        let names: Vec<String> = files.iter().map(|f| f.file_stem().unwrap().to_string_lossy().into_owned()).collect();
+        for n in ["family_costs", "family_separations", "family_time", "family_success", "family_compute_profile"] {
+            assert!(names.iter().any(|x| x == n), "{n} missing from {names:?}");
+        }
+        let svg = std::fs::read_to_string(d.path().join("family_success.svg")).unwrap();
+        assert!(svg.contains("4 / 6") && svg.contains("6 / 6"), "the bars name their counts");
+        let swept: Vec<Row> = [2.0, 4.0].iter().flat_map(|&n| (0..3).map(move |k| row("a", k, Some(n), "success", n + k as f64))).collect();
+        let files = write(d.path(), "t", &swept, Some("uavs"), &Settings::default()).unwrap();
+        assert_eq!(files.len(), 4, "family_sweep and family_success_sweep, PNG and SVG: {files:?}");
+        assert!(
+            write(
+                d.path(),
+                "t",
+                &[row("a", 0, None, "success", 1.0)].map(|mut r| {
+                    r.retain(|(c, _)| c != "family");
+                    r
+                }),
+                None,
+                &Settings::default()
+            )
+            .unwrap()
+            .is_empty(),
+            "rows without a family get no family figures"
+        );
+    }
+}

@@ -1,0 +1,13 @@
+//! What a run leaves on disk: the rows and their tables (CSV, Parquet, Markdown), the
+//! all-or-nothing results folder with its lock and manifest, the output paths, and the
+//! merging and comparing of results folders.
+
+pub mod compare_rows;
+pub mod lock;
+pub mod manifest;
+pub mod merge;
+pub mod output;
+pub mod paths;
+pub mod shard;
+pub mod staging;
+pub mod tables;
