@@ -175,3 +175,168 @@ fn a_planner_ignoring_bye_is_killed() {
     r.unwrap();
     assert!(!alive(pid.unwrap()));
 }
+
+/// Whether `pid` is gone or a zombie (a killed orphan waits for init to reap it).
+fn dead(pid: u32) -> bool {
+    match std::fs::read_to_string(format!("/proc/{pid}/stat")) {
+        Err(_) => true,
+        Ok(stat) => stat.rsplit(')').next().is_some_and(|rest| rest.trim_start().starts_with('Z')),
+    }
+}
+
+/// Waits up to `limit` for the fixture's pid file; returns the grandchild's pid.
+fn read_pid(path: &Path, limit: Duration) -> u32 {
+    let t0 = Instant::now();
+    loop {
+        if let Ok(s) = std::fs::read_to_string(path) {
+            return s.split_whitespace().last().unwrap().parse().unwrap();
+        }
+        assert!(t0.elapsed() < limit, "{} never appeared", path.display());
+        std::thread::sleep(Duration::from_millis(10));
+    }
+}
+
+/// Step `k`'s observation of `n` hovering UAVs in a row, every one hearing every other.
+fn many_uavs(n: usize, stages: usize, h: f64) -> (Vec<UavState>, Vec<Vec<NeighbourInfo>>) {
+    let states: Vec<UavState> =
+        (0..n).map(|i| UavState { p: planners::Vec3::new(i as f64, 0.0, 1.0), v: planners::Vec3::zeros() }).collect();
+    let neighbours = (0..n)
+        .map(|i| {
+            (0..n)
+                .filter(|&j| j != i)
+                .map(|j| NeighbourInfo { id: j, trajectory: Trajectory::hover(states[j].p, states[j].v, stages, h), age_s: 0.0 })
+                .collect()
+        })
+        .collect();
+    (states, neighbours)
+}
+
+#[test]
+fn a_planner_that_never_reads_is_killed_at_the_startup_deadline() {
+    // Hello for 60 UAVs exceeds the 64 KiB pipe buffer, so the write itself blocks.
+    let mut big = scenario();
+    let one = big.uavs[0].clone();
+    big.uavs = vec![one; 2000];
+    let hello = hello(&big);
+    let t0 = Instant::now();
+    let e = Session::start("faulty", &spawn("deaf"), hello, Timeouts { startup: Duration::from_millis(500), step: TIMEOUTS.step })
+        .err()
+        .expect("a deaf planner cannot start");
+    assert_eq!(e.phase, Phase::Hello);
+    assert!(matches!(e.fault, Fault::NotReading { .. }), "{e}");
+    assert!(e.to_string().contains("not reading its input") && e.to_string().contains("`faulty`"), "{e}");
+    assert!(t0.elapsed() < Duration::from_secs(10), "{:?}", t0.elapsed());
+}
+
+#[test]
+fn a_planner_that_stops_reading_is_killed_at_the_step_deadline() {
+    let s = scenario();
+    let timeouts = Timeouts { startup: Duration::from_secs(20), step: Duration::from_millis(500) };
+    let mut session = Session::start("faulty", &spawn("stop_reading"), hello(&s), timeouts).unwrap();
+    let pid = session.process_id().unwrap();
+    let h = s.stage_step_s();
+    let snaps = snapshots(&s.obstacles.iter().map(Obstacle::from_spec).collect::<Vec<_>>(), 0.0);
+    let (few, few_nb) = many_uavs(3, s.horizon.stages, h);
+    session.step(&Observation { step: 0, time_s: 0.0, states: &few, obstacles: &snaps, neighbours: &few_nb }).unwrap();
+    // Step 1's request for 60 UAVs is megabytes: it cannot all go into the pipe.
+    let (states, neighbours) = many_uavs(60, s.horizon.stages, h);
+    let t0 = Instant::now();
+    let e = session.step(&Observation { step: 1, time_s: 0.04, states: &states, obstacles: &snaps, neighbours: &neighbours }).unwrap_err();
+    assert_eq!(e.phase, Phase::Step(1));
+    assert!(matches!(e.fault, Fault::NotReading { seconds, .. } if seconds == 0.5), "{e}");
+    assert!(e.to_string().contains("external planner `faulty` at step 1: not reading its input"), "{e}");
+    assert!(t0.elapsed() < Duration::from_secs(10), "{:?}", t0.elapsed());
+    assert!(dead(pid), "process {pid} left behind");
+}
+
+fn with_pid_file(mode: &str, dir: &Path) -> (Spawn, PathBuf) {
+    let file = dir.join(format!("{mode}.pid"));
+    let mut sp = spawn(mode);
+    sp.env.insert("GRANDCHILD_PID_FILE".into(), file.display().to_string());
+    (sp, file)
+}
+
+#[test]
+fn grandchildren_die_with_the_planner_in_its_group_or_out_of_it() {
+    let d = tempfile::tempdir().unwrap();
+    for mode in ["grandchild", "detached_grandchild"] {
+        let (sp, file) = with_pid_file(mode, d.path());
+        let s = scenario();
+        let session = Session::start("faulty", &sp, hello(&s), TIMEOUTS).unwrap();
+        let pid = session.process_id().unwrap();
+        let grandchild = read_pid(&file, Duration::from_secs(10));
+        assert!(!dead(grandchild), "{mode}: the fixture's grandchild is not running");
+        drop(session);
+        let t0 = Instant::now();
+        while !(dead(pid) && dead(grandchild)) && t0.elapsed() < Duration::from_secs(5) {
+            std::thread::sleep(Duration::from_millis(10));
+        }
+        assert!(dead(pid), "{mode}: planner {pid} survived");
+        assert!(dead(grandchild), "{mode}: grandchild {grandchild} survived its planner");
+    }
+}
+
+#[test]
+fn a_real_exit_is_reported_as_an_exit_while_a_grandchild_holds_stdout() {
+    let d = tempfile::tempdir().unwrap();
+    let (sp, file) = with_pid_file("exit_with_grandchild", d.path());
+    let s = scenario();
+    let mut session = Session::start("faulty", &sp, hello(&s), TIMEOUTS).unwrap();
+    let (states, nb) = many_uavs(3, s.horizon.stages, s.stage_step_s());
+    let snaps = snapshots(&s.obstacles.iter().map(Obstacle::from_spec).collect::<Vec<_>>(), 0.0);
+    session.step(&Observation { step: 0, time_s: 0.0, states: &states, obstacles: &snaps, neighbours: &nb }).unwrap();
+    let t0 = Instant::now();
+    let e = session.step(&Observation { step: 1, time_s: 0.04, states: &states, obstacles: &snaps, neighbours: &nb }).unwrap_err();
+    assert!(matches!(&e.fault, Fault::Exited { status } if status.contains("exit status: 3")), "{e}");
+    assert!(t0.elapsed() < Duration::from_secs(5), "the exit took {:?} to notice (timeout_s is 20 s)", t0.elapsed());
+    let grandchild = read_pid(&file, Duration::from_secs(5));
+    let t0 = Instant::now();
+    while !dead(grandchild) && t0.elapsed() < Duration::from_secs(5) {
+        std::thread::sleep(Duration::from_millis(10));
+    }
+    assert!(dead(grandchild), "grandchild {grandchild} survived");
+}
+
+#[test]
+fn the_stderr_log_keeps_head_and_tail_and_notes_the_cut() {
+    use sim::external::process::{LOG_HEAD_BYTES, LOG_TAIL_BYTES};
+    let d = tempfile::tempdir().unwrap();
+    let log = d.path().join("external.stderr.log");
+    let mut sp = spawn("spew");
+    sp.stderr_log = Some(log.clone());
+    sp.env.insert("SPEW_BYTES".into(), (20 << 20).to_string());
+    let s = scenario();
+    let mut session = Session::start("faulty", &sp, hello(&s), TIMEOUTS).unwrap();
+    let (states, nb) = many_uavs(3, s.horizon.stages, s.stage_step_s());
+    let snaps = snapshots(&s.obstacles.iter().map(Obstacle::from_spec).collect::<Vec<_>>(), 0.0);
+    for step in 0..2 {
+        session.step(&Observation { step, time_s: 0.04 * step as f64, states: &states, obstacles: &snaps, neighbours: &nb }).unwrap();
+    }
+    drop(session);
+    let text = std::fs::read_to_string(&log).unwrap();
+    assert!(text.len() <= LOG_HEAD_BYTES + LOG_TAIL_BYTES + 200, "log of {} bytes", text.len());
+    assert!(text.starts_with("FIRST-LINE\n") && text.ends_with("LAST-LINE\n"), "head or tail lost");
+    assert!(text.contains("bytes of stderr cut here"), "no note of the cut");
+}
+
+#[test]
+fn an_absurd_solve_time_is_refused() {
+    let e = fault_at_step_1("huge_solve_time");
+    assert!(e.to_string().contains("uavs[0].solve_time_s") && e.to_string().contains("1e300"), "{e}");
+}
+
+#[test]
+fn timeouts_of_any_size_are_range_checked_without_panicking() {
+    let s = scenario();
+    let ctx = planners::BuildContext { base_dir: Path::new(env!("CARGO_MANIFEST_DIR")).join("tests"), run_dir: None, allow_external: true };
+    for (field, value) in
+        [("timeout_s", "1e300"), ("timeout_s", "inf"), ("startup_timeout_s", "1.9e19"), ("timeout_s", "-1"), ("timeout_s", "nan"), ("timeout_s", "0")]
+    {
+        let table: toml::Table =
+            toml::from_str(&format!("command = [\"python3\", \"fixtures/fault_planner.py\", \"ok\"]\n{field} = {value}")).unwrap();
+        let err = sim::registry::build("external", &s, &table, &ctx).err().unwrap_or_else(|| panic!("{field} = {value} accepted"));
+        assert_eq!(err.field, field, "{field} = {value}: {err:?}");
+    }
+    let table: toml::Table = toml::from_str("command = [\"python3\", \"fixtures/fault_planner.py\", \"ok\"]\ntimeout_s = 86400").unwrap();
+    assert!(sim::registry::build("external", &s, &table, &ctx).is_ok());
+}

@@ -28,6 +28,9 @@ pub enum Fault {
     Spawn(String),
     /// No complete reply line within the timeout.
     Timeout { seconds: f64 },
+    /// The program did not take a request within the timeout (`written` of `total` bytes
+    /// went): it stopped reading its stdin.
+    NotReading { seconds: f64, written: usize, total: usize },
     /// The program ended (or closed its stdout) instead of answering.
     Exited { status: String },
     /// A reply line that is not one of the protocol's messages.
@@ -46,6 +49,10 @@ impl fmt::Display for Fault {
         match self {
             Fault::Spawn(e) => write!(f, "cannot start the program: {e}"),
             Fault::Timeout { seconds } => write!(f, "no reply within {seconds} s (timeout_s); the program was killed"),
+            Fault::NotReading { seconds, written, total } => write!(
+                f,
+                "not reading its input: it took {written} of the request's {total} bytes within {seconds} s (timeout_s); the program was killed"
+            ),
             Fault::Exited { status } => write!(f, "the program ended without replying ({status})"),
             Fault::Garbage { reason, excerpt } => write!(f, "reply is not a protocol message: {reason}; the line began: {excerpt:?}"),
             Fault::Invalid(e) => write!(f, "invalid reply: {e}"),

@@ -12,7 +12,7 @@ use super::process::Spawn;
 use super::session::{Session, Timeouts};
 use super::validate::CheckedPlan;
 use planners::planner::{BuildContext, Complexity, Observation, Plan, Planner, PlannerKind, PlannerParams, UavPlan};
-use planners::scenario::validate::positive;
+use planners::scenario::validate::{at_most, positive};
 use planners::{FieldError, Scenario};
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
@@ -48,11 +48,22 @@ pub struct ExternalParams {
     pub timeout_s: f64,
     /// Seconds it may take to start and answer `hello`.
     pub startup_timeout_s: f64,
+    /// Further files the planner's behaviour depends on (its modules, data), relative to
+    /// `cwd`: their contents enter the experiment's fingerprint, as do the program's and every
+    /// argument of `command` that names a file.
+    pub fingerprint: Vec<PathBuf>,
 }
+
+/// The longest `timeout_s` or `startup_timeout_s` accepted: a day.
+pub const MAX_TIMEOUT_S: f64 = 86_400.0;
 
 impl Default for ExternalParams {
     fn default() -> Self {
-        Self { command: Vec::new(), cwd: None, env: BTreeMap::new(), params: toml::Table::new(), timeout_s: 10.0, startup_timeout_s: 30.0 }
+        Self { command: Vec::new(), cwd: None, env: BTreeMap::new(), params: toml::Table::new(),
+            timeout_s: 10.0,
+            startup_timeout_s: 30.0,
+            fingerprint: Vec::new(),
+        }
     }
 }
 
@@ -61,8 +72,11 @@ impl PlannerParams for ExternalParams {
         if self.command.is_empty() || self.command[0].is_empty() {
             return Err(FieldError::new("command", "expected the program and its arguments, e.g. [\"python3\", \"my_planner.py\"]"));
         }
-        positive("timeout_s", self.timeout_s)?;
-        positive("startup_timeout_s", self.startup_timeout_s)
+        for (field, x) in [("timeout_s", self.timeout_s), ("startup_timeout_s", self.startup_timeout_s)] {
+            positive(field, x)?;
+            at_most(field, x, MAX_TIMEOUT_S, "s")?;
+        }
+        Ok(())
     }
 }
 
@@ -79,15 +93,12 @@ impl PlannerKind for ExternalKind {
         if !ctx.allow_external {
             return Err(refused());
         }
-        let base = if ctx.base_dir.as_os_str().is_empty() { Path::new(".") } else { ctx.base_dir.as_path() };
-        let cwd = match &p.cwd {
-            Some(c) => base.join(c),
-            None => base.to_path_buf(),
-        };
+        let cwd = working_dir(&p, &ctx.base_dir);
         if !cwd.is_dir() {
             return Err(FieldError::new("cwd", format!("{} is not a folder", cwd.display())));
         }
         find_program(&p.command[0], &cwd).map_err(|e| FieldError::new("command[0]", e))?;
+        input_files(&p, &cwd)?;
         let stderr_log = ctx.run_dir.as_ref().map(|d| d.join(STDERR_LOG));
         let spawn = Spawn { command: p.command.clone(), cwd, env: p.env.clone(), stderr_log };
         let hello = Hello {
@@ -97,7 +108,8 @@ impl PlannerKind for ExternalKind {
             scenario: ScenarioConstants::from_scenario(s),
             params: serde_json::to_value(&p.params).map_err(|e| FieldError::new("params", e.to_string()))?,
         };
-        let timeouts = Timeouts { startup: Duration::from_secs_f64(p.startup_timeout_s), step: Duration::from_secs_f64(p.timeout_s) };
+        let seconds = |field: &str, x: f64| Duration::try_from_secs_f64(x).map_err(|e| FieldError::new(field, format!("{x} s: {e}")));
+        let timeouts = Timeouts { startup: seconds("startup_timeout_s", p.startup_timeout_s)?, step: seconds("timeout_s", p.timeout_s)? };
         Ok(Box::new(External { state: State::NotStarted { spawn, hello: Box::new(hello), timeouts }, failure: None }))
     }
 }
@@ -121,6 +133,36 @@ fn find_program(program: &str, cwd: &Path) -> Result<PathBuf, String> {
     }
     let path = std::env::var_os("PATH").unwrap_or_default();
     std::env::split_paths(&path).map(|d| d.join(program)).find(|p| p.is_file()).ok_or_else(|| format!("`{program}` is not on PATH"))
+}
+
+/// The files an external planner's behaviour depends on: every word of `command` that names
+/// a file relative to `cwd` (the program given as a path, a script argument) and the
+/// `fingerprint` list. An interpreter found on PATH (`python3`) is not among them: it is the
+/// machine's, like the compiler, and shards run on different machines must still merge. A
+/// `fingerprint` entry that does not exist is an error naming it.
+pub fn input_files(p: &ExternalParams, cwd: &Path) -> Result<Vec<PathBuf>, FieldError> {
+    let mut files: Vec<PathBuf> = p.command.iter().enumerate()
+        .filter(|(k, a)| *k > 0 || a.contains('/'))
+        .map(|(_, a)| cwd.join(a))
+        .filter(|f| f.is_file())
+        .collect();
+    for (k, f) in p.fingerprint.iter().enumerate() {
+        let path = cwd.join(f);
+        if !path.is_file() {
+            return Err(FieldError::new(format!("fingerprint[{k}]"), format!("{} is not a file", path.display())));
+        }
+        files.push(path);
+    }
+    Ok(files)
+}
+
+/// The working folder of an external planner with `p` in an experiment file in `base`.
+pub fn working_dir(p: &ExternalParams, base: &Path) -> PathBuf {
+    let base = if base.as_os_str().is_empty() { Path::new(".") } else { base };
+    match &p.cwd {
+        Some(c) => base.join(c),
+        None => base.to_path_buf(),
+    }
 }
 
 /// A planner program before and after its start.

@@ -6,10 +6,10 @@ use super::error::{ExternalError, Fault, Phase};
 use super::messages::{
     Bye, ByeReason, ErrorReply, Hello, HelloReply, NeighbourMsg, PlanReply, Reply, Request, Software, StepRequest, PROTOCOL_VERSION,
 };
-use super::process::{Process, RecvError, Spawn};
+use super::process::{Process, RecvError, SendError, Spawn};
 use super::validate::{check, CheckedStep, Grid};
 use planners::planner::{Complexity, Observation};
-use std::time::Duration;
+use std::time::{Duration, Instant};
 
 /// How long a planner gets to exit by itself after `bye` before it is killed.
 const BYE_GRACE: Duration = Duration::from_secs(2);
@@ -117,7 +117,7 @@ impl Session {
     pub fn finish(&mut self, reason: ByeReason) {
         if let Some(mut process) = self.process.take() {
             if let Ok(line) = serde_json::to_vec(&Request::Bye(Bye { reason })) {
-                let _ = process.send(&line);
+                let _ = process.send(&line, Instant::now().checked_add(BYE_GRACE));
             }
             process.finish(BYE_GRACE);
         }
@@ -134,16 +134,29 @@ impl Drop for Session {
     }
 }
 
-/// Writes one request line and waits for one reply line.
+/// Writes one request line and waits for one reply line, both within `timeout`: a program
+/// that stops reading its input is caught like one that stops answering.
 fn exchange(process: &mut Process, line: &[u8], timeout: Duration) -> Result<Vec<u8>, Fault> {
-    if let Err(e) = process.send(line) {
+    // A deadline beyond what `Instant` can hold is no deadline.
+    let deadline = Instant::now().checked_add(timeout);
+    match process.send(line, deadline) {
+        Ok(()) => {}
+        Err(SendError::Timeout { written, total }) => {
+            return Err(Fault::NotReading { seconds: timeout.as_secs_f64(), written, total });
+        }
         // A closed pipe means the program is gone: report how it ended, not EPIPE.
-        return match process.recv(Duration::ZERO) {
-            Err(RecvError::Closed(status)) => Err(Fault::Exited { status }),
-            _ => Err(Fault::Io(format!("writing the request: {e}"))),
-        };
+        Err(e) => {
+            let why = match e {
+                SendError::Io(m) => m,
+                _ => "the program closed its stdin".into(),
+            };
+            return match process.recv(Some(Instant::now())) {
+                Err(RecvError::Closed(status)) => Err(Fault::Exited { status }),
+                _ => Err(Fault::Io(format!("writing the request: {why}"))),
+            };
+        }
     }
-    process.recv(timeout).map_err(|e| match e {
+    process.recv(deadline).map_err(|e| match e {
         RecvError::Timeout => Fault::Timeout { seconds: timeout.as_secs_f64() },
         RecvError::Closed(status) => Fault::Exited { status },
         RecvError::TooLong => {

@@ -95,10 +95,13 @@ fn vec3(field: &str, x: &[f64; 3]) -> Result<Vec3, String> {
     }
 }
 
+/// A reported solve time: at least 0 and at most the longest timeout (a reply that took
+/// longer would have been refused as late).
 fn seconds(field: &str, t: f64) -> Result<f64, String> {
-    if t.is_finite() && t >= 0.0 {
+    let max = super::planner::MAX_TIMEOUT_S;
+    if t.is_finite() && (0.0..=max).contains(&t) {
         Ok(t)
     } else {
-        Err(format!("`{field}` is {t}, expected a finite number of seconds ≥ 0"))
+        Err(format!("`{field}` is {t:e}, expected a number of seconds in [0, {max}]"))
     }
 }
