@@ -203,3 +203,167 @@ fn finite_inputs_that_used_to_hang_or_overflow_are_clear_errors() {
         assert!(String::from_utf8_lossy(&o.stderr).contains(field), "{field}: {}", text(&o));
     }
 }
+
+/// An experiment flying the external fault fixture in `mode` on paper_3uav capped at `cap` s.
+fn external_experiment(dir: &Path, mode: &str, cap: f64, extra: &str) -> PathBuf {
+    std::fs::create_dir_all(dir).unwrap();
+    std::fs::write(dir.join("s.toml"), short(cap)).unwrap();
+    let fixture = Path::new(ROOT).join("sim/tests/fixtures/fault_planner.py");
+    let text = format!(
+        "name = \"ext\"\nscenario = \"s.toml\"\nparallel = false\n[[planner]]\nkind = \"external\"\nlabel = \"fixture\"\n[planner.params]\ncommand = [\"python3\", {:?}, {mode:?}]\n{extra}",
+        fixture.display().to_string()
+    );
+    let p = dir.join("e.toml");
+    std::fs::write(&p, text).unwrap();
+    p
+}
+
+#[test]
+fn editing_an_external_planner_or_a_listed_module_reruns_the_experiment() {
+    let d = tempfile::tempdir().unwrap();
+    let exp = d.path().join("e");
+    std::fs::create_dir_all(&exp).unwrap();
+    std::fs::copy(Path::new(ROOT).join("sim/tests/fixtures/fault_planner.py"), exp.join("planner.py")).unwrap();
+    std::fs::write(exp.join("helper.py"), "K = 1\n").unwrap();
+    std::fs::write(exp.join("s.toml"), short(0.2)).unwrap();
+    std::fs::write(
+        exp.join("e.toml"),
+        "name = \"ext\"\nscenario = \"s.toml\"\n[[planner]]\nkind = \"external\"\n[planner.params]\ncommand = [\"python3\", \"planner.py\", \"ok\"]\nfingerprint = [\"helper.py\"]\n",
+    )
+    .unwrap();
+    let e = exp.join("e.toml");
+    let out = d.path().join("R");
+    let go = || run(&["run", e.to_str().unwrap(), "--out", out.to_str().unwrap()]);
+    let o = go();
+    assert!(o.status.success(), "{}", text(&o));
+    assert!(String::from_utf8_lossy(&go().stdout).contains("up to date"));
+    for edit in ["planner.py", "helper.py"] {
+        let f = exp.join(edit);
+        std::fs::write(&f, format!("{}\n# edited\n", std::fs::read_to_string(&f).unwrap())).unwrap();
+        let o = go();
+        assert!(o.status.success() && !String::from_utf8_lossy(&o.stdout).contains("up to date"), "{edit} edited: {}", text(&o));
+        assert!(String::from_utf8_lossy(&go().stdout).contains("up to date"), "{edit}");
+    }
+    // A listed file that does not exist is named.
+    std::fs::remove_file(exp.join("helper.py")).unwrap();
+    let o = go();
+    assert_eq!(o.status.code(), Some(2), "{}", text(&o));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("fingerprint[0]"), "{}", text(&o));
+}
+
+#[test]
+fn an_uncommitted_edit_changes_the_fingerprint_in_a_dirty_checkout() {
+    let d = tempfile::tempdir().unwrap();
+    let repo = d.path();
+    let git = |args: &[&str]| {
+        let o = Command::new("git").args(args).current_dir(repo).output().unwrap();
+        assert!(o.status.success(), "git {args:?}: {}", String::from_utf8_lossy(&o.stderr));
+    };
+    git(&["init", "-q"]);
+    std::fs::create_dir_all(repo.join("src")).unwrap();
+    std::fs::write(repo.join("src/lib.rs"), "fn a() {}\n").unwrap();
+    git(&["add", "."]);
+    git(&["-c", "user.name=t", "-c", "user.email=t@t", "commit", "-q", "-m", "one"]);
+    let e = experiment(&repo.join("exp"), &short(0.2), "dnmpc");
+    let out = repo.join("results");
+    let go = || {
+        let o = Command::new(BIN).args(["run", e.to_str().unwrap(), "--out", out.to_str().unwrap()]).current_dir(repo).output().unwrap();
+        assert!(o.status.success(), "{}", text(&o));
+        String::from_utf8_lossy(&o.stdout).contains("up to date")
+    };
+    assert!(!go());
+    std::fs::write(repo.join("src/lib.rs"), "fn a() { let _ = 1; }\n").unwrap();
+    assert!(!go(), "the first uncommitted edit reruns");
+    assert!(go());
+    std::fs::write(repo.join("src/lib.rs"), "fn a() { let _ = 2; }\n").unwrap();
+    assert!(!go(), "a second uncommitted edit reruns too");
+    let m: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(out.join("paper_3uav/manifest.json")).unwrap()).unwrap();
+    assert!(m["git_dirty"].as_bool().unwrap() && m["git_diff_sha256"].as_str().is_some_and(|s| s.len() == 64), "{m}");
+}
+
+#[test]
+fn a_fake_prediction_is_a_recorded_planner_error() {
+    let d = tempfile::tempdir().unwrap();
+    let e = external_experiment(&d.path().join("e"), "fake_prediction", 0.4, "");
+    let out = d.path().join("R");
+    let o = run(&["run", e.to_str().unwrap(), "--out", out.to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(1), "{}", text(&o));
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(err.contains("at step 1") && err.contains("not consistent") && err.contains("observed position"), "{}", text(&o));
+    let summary = std::fs::read_to_string(out.join("ext/summary.csv")).unwrap();
+    assert!(summary.contains("not consistent"), "{summary}");
+}
+
+#[test]
+fn expansion_and_memory_are_checked_before_anything_runs() {
+    let d = tempfile::tempdir().unwrap();
+    std::fs::write(d.path().join("s.toml"), SCEN).unwrap();
+    // A family of a million instances: refused at once with its size.
+    let e = d.path().join("big.toml");
+    std::fs::write(&e, "name = \"big\"\nscenario = \"s.toml\"\n[family]\nkind = \"random_transitions\"\ninstances = 1000000\n[[planner]]\nkind = \"dnmpc\"\n").unwrap();
+    let t0 = Instant::now();
+    let o = run(&["run", e.to_str().unwrap(), "--out", d.path().join("R").to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(2), "{}", text(&o));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("expands into 1000000 runs"), "{}", text(&o));
+    assert!(t0.elapsed() < Duration::from_secs(10), "{:?}", t0.elapsed());
+    // A sweep whose records exceed half the machine's memory: refused with the estimate.
+    let values: Vec<String> = (0..90_000).map(|k| format!("{}", 1000 + k)).collect();
+    let e = d.path().join("sweep.toml");
+    std::fs::write(
+        &e,
+        format!(
+            "name = \"sweep\"\nscenario = \"s.toml\"\n[sweep]\nparameter = \"scenario.termination.time_cap_s\"\nvalues = [{}]\n[[planner]]\nkind = \"apf\"\n",
+            values.join(", ")
+        ),
+    )
+    .unwrap();
+    let o = run_with(&["run", e.to_str().unwrap(), "--out", d.path().join("R").to_str().unwrap()], Stdio::piped(), Duration::from_secs(300));
+    assert_eq!(o.status.code(), Some(2), "{}", text(&o));
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(err.contains("GiB of step records") && err.contains("record_predictions = false") && err.contains("--shard"), "{}", text(&o));
+    assert!(!d.path().join("R/sweep").exists(), "something ran");
+}
+
+#[test]
+fn low_cases_give_clear_errors_or_correct_results() {
+    let d = tempfile::tempdir().unwrap();
+    // gen --time-cap 1e-300: no step could be flown.
+    let o = run(&["gen", "--uavs", "3", "--time-cap", "1e-300"]);
+    assert_eq!(o.status.code(), Some(2), "{}", text(&o));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("time_cap_s") && String::from_utf8_lossy(&o.stderr).contains("control period"), "{}", text(&o));
+    // solve --instance /dev/zero: a bounded read.
+    let o = run_with(&["solve", "--instance", "/dev/zero"], Stdio::piped(), Duration::from_secs(60));
+    assert_eq!(o.status.code(), Some(2), "{}", text(&o));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("/dev/zero") && String::from_utf8_lossy(&o.stderr).contains("MiB"), "{}", text(&o));
+    // list outside the repository: the planners, and no experiments folder is no error.
+    let o = Command::new(BIN).arg("list").current_dir(d.path()).output().unwrap();
+    assert_eq!(o.status.code(), Some(0), "{}", text(&o));
+    assert!(String::from_utf8_lossy(&o.stdout).contains("dnmpc") && String::from_utf8_lossy(&o.stdout).contains("experiments: none"), "{}", text(&o));
+    // Only the hash differs: said so.
+    let e = experiment(&d.path().join("e"), &short(0.2), "dnmpc");
+    let out = d.path().join("R");
+    let o = run(&["run", e.to_str().unwrap(), "--out", out.to_str().unwrap()]);
+    assert!(o.status.success(), "{}", text(&o));
+    let md = out.join("paper_3uav/summary.md");
+    let mut bytes = std::fs::read(&md).unwrap();
+    let last = bytes.len() - 2;
+    bytes[last] = if bytes[last] == b'x' { b'y' } else { b'x' };
+    let keep = std::fs::read(&md).unwrap();
+    std::fs::write(&md, &bytes).unwrap();
+    let err = harness::manifest::verify(&out.join("paper_3uav")).unwrap_err();
+    assert!(err.contains("SHA-256") && err.contains("the size") && !err.contains("expected"), "{err}");
+    std::fs::write(&md, keep).unwrap();
+    // An up-to-date results folder on a read-only file system: `run` succeeds.
+    let ro = d.path().join("ro");
+    std::fs::create_dir_all(&ro).unwrap();
+    let bind = Command::new("mount").args(["--bind"]).arg(&out).arg(&ro).status();
+    if bind.is_ok_and(|s| s.success()) {
+        let remount = Command::new("mount").args(["-o", "remount,bind,ro"]).arg(&ro).status().unwrap();
+        let o = run(&["run", e.to_str().unwrap(), "--out", ro.to_str().unwrap()]);
+        let _ = Command::new("umount").arg(&ro).status();
+        assert!(remount.success());
+        assert!(o.status.success() && String::from_utf8_lossy(&o.stdout).contains("up to date"), "{}", text(&o));
+    } else {
+        eprintln!("skipped the read-only case: cannot bind-mount here");
+    }
+}

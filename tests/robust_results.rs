@@ -107,17 +107,30 @@ fn old_and_new(root: &Path) -> (PathBuf, String, PathBuf) {
 #[test]
 fn every_file_operation_interrupted_leaves_old_or_new_complete_results() {
     let root = tempfile::tempdir().unwrap();
-    let (template, fp_a, b) = old_and_new(root.path());
+    interrupt_every_operation(root.path(), &[], &|out| copy_dir_into(out), 1);
+}
+
+/// Every file operation of a run of B interrupted in turn (k = 1, 2, … until the run gets
+/// through), with `env` added: into a copy of old results A made by `prepare(out)` for odd k,
+/// into an empty --out for even k (every `step`-th k only). After each interruption the folder
+/// holds A or B complete — or, in the middle of a fallback swap, nothing yet, and then the next
+/// run's recovery restores A (a run of A is up to date) — and a rerun completes B.
+fn interrupt_every_operation(root: &Path, env: &[(&str, String)], prepare: &dyn Fn(&Path) -> CopyInto, step: u32) {
+    let (template, fp_a, b) = old_and_new(root);
+    let a = root.join("a/e.toml");
     let mut fp_b = None;
     let mut total = None;
-    let mut finished = [false, false];
-    for k in 1..400u32 {
-        let out = root.path().join(format!("out{k}"));
-        // Odd k: into the old results; even k: into an empty --out (no old results).
-        if k % 2 == 1 {
-            copy_dir(&template, &out);
+    let mut finished = [step != 1, false];
+    let mut k = 1;
+    while k < 800u32 {
+        let out = root.join(format!("out{k}"));
+        let guard = if k % 2 == 1 { Some(prepare(&out)) } else { None };
+        if let Some(g) = &guard {
+            g.fill(&template);
         }
-        let o = run(&["run", b.to_str().unwrap(), "--out", out.to_str().unwrap()], &[("SWARMBENCH_FAULT_AFTER_OPS", k.to_string())]);
+        let mut with_fault = env.to_vec();
+        with_fault.push(("SWARMBENCH_FAULT_AFTER_OPS", k.to_string()));
+        let o = run(&["run", b.to_str().unwrap(), "--out", out.to_str().unwrap()], &with_fault);
         let dir = out.join("paper_3uav");
         if o.status.success() {
             // k is past the last operation: the run finished and says how many it made.
@@ -127,29 +140,132 @@ fn every_file_operation_interrupted_leaves_old_or_new_complete_results() {
             total = total.max(Some(k - 1));
             fp_b = Some(complete(&dir));
             finished[(k % 2) as usize] = true;
+            drop(guard);
             if finished == [true, true] {
                 break;
             }
+            k += if step == 1 { 1 } else { 2 };
             continue;
         }
         assert_eq!(o.status.code(), Some(86), "k = {k}: {}", text(&o));
         if dir.exists() {
             let fp = complete(&dir);
             assert!(fp == fp_a || Some(&fp) == fp_b.as_ref() || fp_b.is_none(), "k = {k}: a third fingerprint");
-        } else {
-            assert!(k % 2 == 0, "k = {k}: the old results vanished");
+        } else if k % 2 == 1 {
+            // Between the two renames of a fallback swap: the next run puts A back first.
+            let o = run(&["run", a.to_str().unwrap(), "--out", out.to_str().unwrap()], env);
+            assert!(o.status.success() && String::from_utf8_lossy(&o.stdout).contains("up to date"), "k = {k}: A not restored: {}", text(&o));
+            assert_eq!(complete(&dir), fp_a, "k = {k}");
         }
-        let o = run(&["run", b.to_str().unwrap(), "--out", out.to_str().unwrap()], &[]);
+        let o = run(&["run", b.to_str().unwrap(), "--out", out.to_str().unwrap()], env);
         assert!(o.status.success(), "k = {k}, rerun: {}", text(&o));
         let fp = complete(&dir);
         assert_ne!(fp, fp_a, "k = {k}: the rerun kept the old results");
         assert_eq!(*fp_b.get_or_insert(fp.clone()), fp);
         assert!(leftovers(&out).is_empty(), "k = {k}: left behind {:?}", leftovers(&out));
+        drop(guard);
         let _ = std::fs::remove_dir_all(&out);
+        k += if step == 1 { 1 } else { 2 };
     }
     let total = total.expect("the loop reached the end of the run");
     assert!(total >= 40, "a paper_3uav run makes {total} file operations; expected every file's create, write and fsync to count");
-    eprintln!("interrupted after each of {total} file operations");
+    eprintln!("interrupted after each of {total} file operations ({env:?})");
+}
+
+/// Where old results are put for one interrupted run: a plain folder, or an overlay mount
+/// whose lower layer holds them (unmounted on drop).
+struct CopyInto {
+    out: PathBuf,
+    mount: Option<PathBuf>,
+}
+
+impl CopyInto {
+    fn fill(&self, template: &Path) {
+        match &self.mount {
+            None => copy_dir(template, &self.out),
+            Some(base) => {
+                let lower = base.join("lower");
+                copy_dir(template, &lower);
+                for d in ["upper", "work"] {
+                    std::fs::create_dir_all(base.join(d)).unwrap();
+                }
+                std::fs::create_dir_all(&self.out).unwrap();
+                let opts = format!(
+                    "lowerdir={},upperdir={},workdir={}",
+                    lower.display(),
+                    base.join("upper").display(),
+                    base.join("work").display()
+                );
+                let o = Command::new("mount").args(["-t", "overlay", "overlay", "-o", &opts]).arg(&self.out).output().unwrap();
+                assert!(o.status.success(), "mount: {}", String::from_utf8_lossy(&o.stderr));
+            }
+        }
+    }
+}
+
+impl Drop for CopyInto {
+    fn drop(&mut self) {
+        if self.mount.is_some() {
+            let _ = Command::new("umount").arg(&self.out).status();
+        }
+    }
+}
+
+fn copy_dir_into(out: &Path) -> CopyInto {
+    CopyInto { out: out.to_path_buf(), mount: None }
+}
+
+#[test]
+fn every_file_operation_of_the_two_rename_fallback_swap_interrupted() {
+    let root = tempfile::tempdir().unwrap();
+    interrupt_every_operation(root.path(), &[("SWARMBENCH_SWAP_FALLBACK", "rename".into())], &|out| copy_dir_into(out), 2);
+}
+
+#[test]
+fn every_file_operation_of_the_entry_by_entry_fallback_swap_interrupted() {
+    let root = tempfile::tempdir().unwrap();
+    interrupt_every_operation(root.path(), &[("SWARMBENCH_SWAP_FALLBACK", "move".into())], &|out| copy_dir_into(out), 2);
+}
+
+/// Whether this process may mount an overlay (root, a kernel with overlayfs); the reason if not.
+fn overlay_unavailable(root: &Path) -> Option<String> {
+    let base = root.join("probe");
+    for d in ["lower", "upper", "work", "merged"] {
+        std::fs::create_dir_all(base.join(d)).unwrap();
+    }
+    let opts = format!(
+        "lowerdir={},upperdir={},workdir={}",
+        base.join("lower").display(),
+        base.join("upper").display(),
+        base.join("work").display()
+    );
+    match Command::new("mount").args(["-t", "overlay", "overlay", "-o", &opts]).arg(base.join("merged")).output() {
+        Ok(o) if o.status.success() => {
+            let _ = Command::new("umount").arg(base.join("merged")).status();
+            None
+        }
+        Ok(o) => Some(String::from_utf8_lossy(&o.stderr).trim().to_string()),
+        Err(e) => Some(format!("cannot run mount: {e}")),
+    }
+}
+
+/// Old results in an overlay's lower layer (a container image's results folder), where
+/// neither RENAME_EXCHANGE nor renaming the folder works (EXDEV): the run lands, and every
+/// interruption of it leaves old or new results.
+#[test]
+fn results_in_an_overlay_lower_layer_are_replaced_and_survive_every_interruption() {
+    let root = tempfile::tempdir().unwrap();
+    if let Some(why) = overlay_unavailable(root.path()) {
+        eprintln!("skipped: cannot mount an overlay here ({why})");
+        return;
+    }
+    let base = root.path().to_path_buf();
+    interrupt_every_operation(
+        root.path(),
+        &[],
+        &move |out| CopyInto { out: out.to_path_buf(), mount: Some(base.join(format!("layers-{}", out.file_name().unwrap().to_string_lossy()))) },
+        2,
+    );
 }
 
 #[test]
@@ -266,4 +382,43 @@ fn report_marks_partial_results_and_states_no_verdict_on_them() {
     std::fs::remove_file(results.join("paper_3uav/steps.parquet")).unwrap();
     let r = report();
     assert!(r.contains("Partial results") && r.contains("steps.parquet"), "{r}");
+}
+
+#[test]
+fn a_manifest_that_omits_a_table_is_partial_and_merge_refuses_its_own_input_and_empty_shards() {
+    let root = tempfile::tempdir().unwrap();
+    let e = experiment(&root.path().join("e"), 0.4, "seeds = [0, 1]");
+    let out = root.path().join("R");
+    let o = run(&["run", e.to_str().unwrap(), "--out", out.to_str().unwrap()], &[]);
+    assert!(o.status.success(), "{}", text(&o));
+    let dir = out.join("paper_3uav");
+    // The summary edited and its entry dropped from the file list: not up to date, rerun.
+    let manifest = dir.join("manifest.json");
+    let mut m: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(&manifest).unwrap()).unwrap();
+    m["files"].as_array_mut().unwrap().retain(|f| f["path"] != "summary.csv");
+    std::fs::write(&manifest, serde_json::to_string_pretty(&m).unwrap()).unwrap();
+    std::fs::write(dir.join("summary.csv"), "planner\nedited\n").unwrap();
+    let err = harness::manifest::verify_results(&dir).unwrap_err();
+    assert!(err.contains("summary.csv"), "{err}");
+    let o = run(&["run", e.to_str().unwrap(), "--out", out.to_str().unwrap()], &[]);
+    assert!(o.status.success() && !String::from_utf8_lossy(&o.stdout).contains("up to date"), "{}", text(&o));
+    complete(&dir);
+    // Shards, then a merge into one of them, and a shard whose file list is empty.
+    for spec in ["0/2", "1/2"] {
+        let o = run(&["run", e.to_str().unwrap(), "--out", out.to_str().unwrap(), "--shard", spec], &[]);
+        assert!(o.status.success(), "{}", text(&o));
+    }
+    let (s0, s1) = (dir.join("shard-0-of-2"), dir.join("shard-1-of-2"));
+    let before = std::fs::read(s0.join("manifest.json")).unwrap();
+    let o = run(&["merge", s0.to_str().unwrap(), s1.to_str().unwrap(), "--out", s0.to_str().unwrap()], &[]);
+    assert_eq!(o.status.code(), Some(2), "{}", text(&o));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("is one of the shard folders being merged"), "{}", text(&o));
+    assert_eq!(std::fs::read(s0.join("manifest.json")).unwrap(), before, "the shard was overwritten");
+    let manifest = s1.join("manifest.json");
+    let mut m: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(&manifest).unwrap()).unwrap();
+    m["files"] = serde_json::json!([]);
+    std::fs::write(&manifest, serde_json::to_string_pretty(&m).unwrap()).unwrap();
+    let o = run(&["merge", s0.to_str().unwrap(), s1.to_str().unwrap(), "--out", root.path().join("M").to_str().unwrap()], &[]);
+    assert_eq!(o.status.code(), Some(2), "{}", text(&o));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("the file list lacks"), "{}", text(&o));
 }

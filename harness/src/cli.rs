@@ -229,9 +229,13 @@ fn dispatch(cmd: Command) -> Result<()> {
             for p in sim::registry::PLANNERS {
                 text += &format!("  {:<14} {}\n", p.name, p.summary);
             }
+            // Outside the repository there are planners but no experiment folder: not an error.
+            let Ok(entries) = std::fs::read_dir(&experiments) else {
+                text += &format!("experiments: none ({} is not a readable folder; --experiments DIR names one)\n", experiments.display());
+                return crate::stdout::print(&text);
+            };
             text += &format!("experiments in {}:\n", experiments.display());
-            let mut files: Vec<_> = std::fs::read_dir(&experiments)
-                .map_err(Error::io(format!("reading {}", experiments.display())))?
+            let mut files: Vec<_> = entries
                 .filter_map(|e| e.ok().map(|e| e.path()))
                 .filter(|p| p.extension().is_some_and(|x| x == "toml"))
                 .collect();

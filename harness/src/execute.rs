@@ -72,12 +72,19 @@ impl Progress {
     }
 }
 
-/// The fingerprint that decides whether existing results are up to date.
+/// The fingerprint that decides whether existing results are up to date: the experiment and
+/// scenario files, the external planners' programs and `fingerprint` files, the version, the
+/// git revision and, in a dirty checkout, the uncommitted diff.
 pub fn fingerprint(exp: &Experiment) -> String {
     let (rev, dirty) = manifest::git_revision();
-    crate::experiment::sha256_hex(
-        format!("{}|{}|{}|{}|{}", exp.experiment_sha256, exp.scenario_sha256, env!("CARGO_PKG_VERSION"), rev, dirty).as_bytes(),
-    )
+    let mut text = format!("{}|{}|{}|{}|{}", exp.experiment_sha256, exp.scenario_sha256, env!("CARGO_PKG_VERSION"), rev, dirty);
+    if let Some(programs) = &exp.programs_sha256 {
+        text += &format!("|programs {programs}");
+    }
+    if dirty && let Some(diff) = manifest::git_diff_sha256() {
+        text += &format!("|diff {diff}");
+    }
+    crate::experiment::sha256_hex(text.as_bytes())
 }
 
 /// Writes every K-th step's per-UAV NLP instances as JSON into a folder.
@@ -140,7 +147,25 @@ pub fn execute(exp: &Experiment, opts: &ExecuteOptions) -> Result<Outcome> {
     // a staging folder that replaces `dir` as one unit (crate::staging).
     crate::paths::check_labels(exp)?;
     crate::paths::check_out_dir("--out", &opts.out)?;
-    let stage = crate::staging::Staging::begin(&dir, opts.shard)?;
+    let specs: Vec<&RunSpec> = selected.iter().map(|(_, r)| *r).collect();
+    if let Some(ram) = crate::memory_estimate::total_ram() {
+        crate::memory_estimate::check(&specs, exp.record_predictions, ram)
+            .map_err(|e| Error::Input(planners::InputError::field(&exp.file, planners::FieldError::new("experiment", e))))?;
+    }
+    let read_only_check = !opts.force && opts.dump_instances.is_none();
+    let stage = match crate::staging::Staging::begin(&dir, opts.shard) {
+        Ok(s) => s,
+        // Up-to-date results need no write: a read-only results folder (a shared, published
+        // copy) is fine as long as nothing must be rerun.
+        Err(Error::Io { source, .. })
+            if read_only_check
+                && matches!(source.kind(), std::io::ErrorKind::PermissionDenied | std::io::ErrorKind::ReadOnlyFilesystem)
+                && crate::staging::up_to_date(&dir, &fp) =>
+        {
+            return Ok(Outcome::UpToDate);
+        }
+        Err(e) => return Err(e),
+    };
     if !opts.force && opts.dump_instances.is_none() && stage.up_to_date(&fp) {
         return Ok(Outcome::UpToDate);
     }
@@ -199,6 +224,7 @@ pub fn execute(exp: &Experiment, opts: &ExecuteOptions) -> Result<Outcome> {
         swarmbench_version: env!("CARGO_PKG_VERSION").into(),
         git_revision,
         git_dirty,
+        git_diff_sha256: if git_dirty { manifest::git_diff_sha256() } else { None },
         crates: manifest::crate_versions(),
         build_profile: manifest::build_profile(),
         machine: manifest::machine(),

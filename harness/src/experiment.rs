@@ -158,6 +158,9 @@ pub struct Experiment {
     pub scenario_sha256: String,
     /// SHA-256 of the experiment file's bytes.
     pub experiment_sha256: String,
+    /// SHA-256 over the files the external planners depend on (program, script arguments,
+    /// `fingerprint` lists; see [`programs_sha256`]); `None` without external planners.
+    pub programs_sha256: Option<String>,
     pub parallel: bool,
     /// Which set of the file this is: what `make reproduce` runs or the documented full set.
     pub size: Size,
@@ -204,6 +207,36 @@ fn cell_of(v: &toml::Value) -> Cell {
         toml::Value::String(s) => Cell::Str(s.clone()),
         toml::Value::Table(t) => Cell::Str(t.get("kind").and_then(|k| k.as_str()).map(String::from).unwrap_or_else(|| v.to_string())),
         other => Cell::Str(other.to_string()),
+    }
+}
+
+/// The most runs one experiment file may expand into (family instances × sweep values × seeds
+/// × planners): each is built and checked when the file is loaded and recorded in memory.
+pub const MAX_RUNS: usize = 100_000;
+
+/// Progress of a long expansion, on stderr once it has taken a second, then every second.
+struct Expansion<'a> {
+    file: &'a Path,
+    total: usize,
+    started: std::time::Instant,
+    last: Option<std::time::Instant>,
+}
+
+impl<'a> Expansion<'a> {
+    fn new(file: &'a Path, total: usize) -> Self {
+        Self { file, total, started: std::time::Instant::now(), last: None }
+    }
+
+    fn tick(&mut self, done: usize) {
+        let now = std::time::Instant::now();
+        let due = match self.last {
+            None => now - self.started >= std::time::Duration::from_secs(1),
+            Some(t) => now - t >= std::time::Duration::from_secs(1),
+        };
+        if due {
+            self.last = Some(now);
+            eprintln!("swarmbench: expanding {}: {done} of {} runs built and checked", self.file.display(), self.total);
+        }
     }
 }
 
@@ -303,6 +336,24 @@ impl Experiment {
             Some(sw) => sw.values.iter().enumerate().map(Some).collect(),
             None => vec![None],
         };
+        let n_instances = family.as_ref().map_or(1, |f| match f.instances {
+            crate::families::Instances::Count(n) => n,
+            crate::families::Instances::All => 1,
+        });
+        let total = values.len().saturating_mul(n_instances).saturating_mul(seeds.len()).saturating_mul(raw.planners.len());
+        if total > MAX_RUNS {
+            let field = if n_instances > 1 { "family.instances" } else { "sweep.values" };
+            return Err(bad(
+                field.into(),
+                format!(
+                    "the experiment expands into {total} runs ({} sweep values × {n_instances} instances × {} seeds × {} planners), more than {MAX_RUNS}; split it into several experiment files",
+                    values.len(),
+                    seeds.len(),
+                    raw.planners.len()
+                ),
+            ));
+        }
+        let mut progress = Expansion::new(file, total);
         let build_context = Self::build_context(file);
         let mut runs = Vec::new();
         for value in &values {
@@ -377,6 +428,7 @@ impl Experiment {
                             let at = tag.as_ref().map(|t| format!(" (family instance {})", t.instance)).unwrap_or_default();
                             bad(format!("planner[{k}].params.{}", e.field), format!("{}{at}", e.reason))
                         })?;
+                        progress.tick(runs.len() + 1);
                         runs.push(RunSpec {
                             label: p.label().to_string(),
                             kind: p.kind.clone(),
@@ -405,6 +457,7 @@ impl Experiment {
                 sha256_hex(scenario_hash_input.as_bytes())
             },
             experiment_sha256: sha256_hex(text.as_bytes()),
+            programs_sha256: programs_sha256(file, &runs)?,
             scenario,
             parallel: raw.parallel,
             size,
@@ -416,6 +469,32 @@ impl Experiment {
             runs,
         })
     }
+}
+
+/// SHA-256 over (path, SHA-256 of contents) of every file the experiment's external planners
+/// depend on ([`sim::external::planner::input_files`]), so that editing a planner's script or
+/// one of its listed modules reruns the experiment; `None` without external planners.
+fn programs_sha256(file: &Path, runs: &[RunSpec]) -> Result<Option<String>, InputError> {
+    let base = file.parent().unwrap_or(Path::new("."));
+    let mut files = std::collections::BTreeSet::new();
+    let mut any = false;
+    for r in runs.iter().filter(|r| r.kind == <sim::external::ExternalKind as planners::PlannerKind>::NAME) {
+        any = true;
+        let p: sim::external::ExternalParams = parse_params(&r.params).map_err(|e| InputError::field(file, e))?;
+        let cwd = sim::external::planner::working_dir(&p, base);
+        let listed = sim::external::planner::input_files(&p, &cwd)
+            .map_err(|e| InputError::field(file, FieldError::new(format!("planner.params.{}", e.field), e.reason)))?;
+        files.extend(listed);
+    }
+    if !any {
+        return Ok(None);
+    }
+    let mut text = String::new();
+    for f in files {
+        let (_, sha) = crate::manifest::sha256_file(&f).map_err(|source| InputError::Io { file: f.clone(), source })?;
+        text += &format!("{}={sha}\n", f.display());
+    }
+    Ok(Some(sha256_hex(text.as_bytes())))
 }
 
 /// With `refuse`, an experiment naming an external planner is bad input (exit 2): such a

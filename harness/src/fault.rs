@@ -41,3 +41,25 @@ pub fn op(what: &dyn std::fmt::Display) {
 pub fn count() -> u64 {
     OPS.load(Ordering::SeqCst)
 }
+
+/// The variable that forces the staging swap's fallback (`crate::staging`), as on a file system
+/// without `RENAME_EXCHANGE`: `rename` (two renames) or `move` (the old folder moved entry by
+/// entry, as on an overlay's lower layer).
+pub const SWAP_FALLBACK_VAR: &str = "SWARMBENCH_SWAP_FALLBACK";
+
+/// Which fallback of the staging swap is forced.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum SwapFallback {
+    Rename,
+    Move,
+}
+
+/// The forced fallback, if any.
+pub fn swap_fallback() -> Option<SwapFallback> {
+    static MODE: OnceLock<Option<SwapFallback>> = OnceLock::new();
+    *MODE.get_or_init(|| match std::env::var(SWAP_FALLBACK_VAR).ok()?.trim() {
+        "rename" => Some(SwapFallback::Rename),
+        "move" => Some(SwapFallback::Move),
+        _ => None,
+    })
+}

@@ -13,8 +13,18 @@ use std::path::{Path, PathBuf};
 /// A held lock; released on drop (or when the process ends).
 #[derive(Debug)]
 pub struct FolderLock {
-    _file: File,
+    file: File,
     pub path: PathBuf,
+}
+
+impl Drop for FolderLock {
+    /// Unlocks explicitly before the file closes: a process another thread is starting
+    /// holds a copy of every descriptor between its fork and exec, and closing ours alone
+    /// would leave the lock held by that copy for that moment.
+    fn drop(&mut self) {
+        // SAFETY: flock on a file descriptor we own.
+        unsafe { libc::flock(self.file.as_raw_fd(), libc::LOCK_UN) };
+    }
 }
 
 /// Whether the lock excludes everyone else, or only exclusive holders.
@@ -67,7 +77,7 @@ pub fn lock(target: &Path, mode: Mode) -> Result<FolderLock> {
         let _ = f.set_len(0).and_then(|_| f.write_all(std::process::id().to_string().as_bytes()));
         crate::fault::op(&format_args!("write {}", path.display()));
     }
-    Ok(FolderLock { _file: file, path })
+    Ok(FolderLock { file, path })
 }
 
 #[cfg(test)]
@@ -87,5 +97,36 @@ mod tests {
         let _s2 = lock(&target, Mode::Shared).unwrap();
         assert!(lock(&target, Mode::Exclusive).is_err());
         drop(s1);
+    }
+
+    /// Processes started by other threads copy every descriptor between fork and exec; a
+    /// released lock must be free at once all the same.
+    #[test]
+    fn a_released_lock_is_free_while_other_threads_start_processes() {
+        let d = tempfile::tempdir().unwrap();
+        let target = d.path().join("exp");
+        let stop = std::sync::Arc::new(std::sync::atomic::AtomicBool::new(false));
+        let spawners: Vec<_> = (0..2)
+            .map(|_| {
+                let stop = std::sync::Arc::clone(&stop);
+                std::thread::spawn(move || {
+                    while !stop.load(std::sync::atomic::Ordering::Relaxed) {
+                        let _ = std::process::Command::new("true").status();
+                    }
+                })
+            })
+            .collect();
+        let mut failures = 0;
+        for _ in 0..300 {
+            match lock(&target, Mode::Exclusive) {
+                Ok(l) => drop(l),
+                Err(_) => failures += 1,
+            }
+        }
+        stop.store(true, std::sync::atomic::Ordering::Relaxed);
+        for s in spawners {
+            s.join().unwrap();
+        }
+        assert_eq!(failures, 0, "a released lock was still held in {failures} of 300 attempts");
     }
 }

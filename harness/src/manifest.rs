@@ -46,6 +46,9 @@ pub struct Manifest {
     pub swarmbench_version: String,
     pub git_revision: String,
     pub git_dirty: bool,
+    /// SHA-256 of `git diff HEAD` in a dirty checkout (part of the fingerprint).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub git_diff_sha256: Option<String>,
     pub crates: BTreeMap<String, String>,
     pub build_profile: String,
     pub machine: Machine,
@@ -105,6 +108,19 @@ pub fn git_revision() -> (String, bool) {
         .map(|s| !s.is_empty())
         .unwrap_or(false);
     (rev, dirty)
+}
+
+/// SHA-256 of the uncommitted changes to tracked files outside `results/` (`git diff HEAD`),
+/// `None` in a clean checkout or outside one: in a dirty checkout it is what tells one
+/// uncommitted edit from another.
+pub fn git_diff_sha256() -> Option<String> {
+    let o = std::process::Command::new("git")
+        .args(["diff", "HEAD", "--no-ext-diff", "--binary", "--", ":/", ":(exclude,top)results"])
+        .stderr(std::process::Stdio::null())
+        .output()
+        .ok()
+        .filter(|o| o.status.success() && !o.stdout.is_empty())?;
+    Some(crate::experiment::sha256_hex(&o.stdout))
 }
 
 pub fn crate_versions() -> BTreeMap<String, String> {
@@ -193,11 +209,39 @@ pub fn verify(dir: &std::path::Path) -> Result<serde_json::Value, String> {
         let p = dir.join(&f.path);
         match sha256_file(&p) {
             Err(e) => return Err(format!("{}: {e}", p.display())),
-            Ok((bytes, sha)) if bytes != f.bytes || sha != f.sha256 => {
+            Ok((bytes, _)) if bytes != f.bytes => {
                 return Err(format!("{}: differs from the manifest ({bytes} bytes, expected {})", p.display(), f.bytes));
+            }
+            Ok((bytes, sha)) if sha != f.sha256 => {
+                return Err(format!(
+                    "{}: differs from the manifest (its SHA-256 is {sha}, the manifest's {}; the size, {bytes} bytes, is the same)",
+                    p.display(),
+                    f.sha256
+                ));
             }
             Ok(_) => {}
         }
+    }
+    Ok(m)
+}
+
+/// The tables every experiment results folder holds (a run, a shard and a merge alike): a
+/// manifest that does not list one of them describes partial results.
+pub const RESULTS_TABLES: &[&str] = &["summary.csv", "summary.parquet", "summary.md", "steps.parquet", "outcomes.csv", "paired.csv"];
+
+/// [`verify`] for an experiment results folder: also every table of [`RESULTS_TABLES`] must be
+/// listed (and so be there with its hash).
+pub fn verify_results(dir: &std::path::Path) -> Result<serde_json::Value, String> {
+    let m = verify(dir)?;
+    let listed: Vec<&str> = m["files"].as_array().map(|fs| fs.iter().filter_map(|f| f["path"].as_str()).collect()).unwrap_or_default();
+    let missing: Vec<&str> = RESULTS_TABLES.iter().copied().filter(|t| !listed.contains(t)).collect();
+    if !missing.is_empty() {
+        return Err(format!(
+            "{}: the file list lacks {} (every results folder has {})",
+            dir.join("manifest.json").display(),
+            missing.join(", "),
+            RESULTS_TABLES.join(", ")
+        ));
     }
     Ok(m)
 }

@@ -95,7 +95,7 @@ fn incomplete(reason: String) -> Error {
 
 /// A shard folder's verified manifest: (its shard, experiment, fingerprint).
 fn shard_of(dir: &Path) -> Result<(Shard, String, String, serde_json::Value)> {
-    let m = crate::manifest::verify(dir).map_err(|e| incomplete(format!("{} is not a complete shard folder: {e}", dir.display())))?;
+    let m = crate::manifest::verify_results(dir).map_err(|e| incomplete(format!("{} is not a complete shard folder: {e}", dir.display())))?;
     let shard = m.get("shard").and_then(|s| Some(Shard { index: s["index"].as_u64()? as usize, count: s["count"].as_u64()? as usize }));
     let Some(shard) = shard.filter(|s| s.count > 0 && s.index < s.count) else {
         return Err(incomplete(format!("{} is not a shard folder (its manifest names no shard); run with --shard I/N", dir.display())));
@@ -159,6 +159,15 @@ pub fn check_complete(dirs: &[PathBuf]) -> Result<(usize, String, String, Vec<se
 /// Merges shard folders into `out` (all-or-nothing, as a run's folder); returns the number of
 /// runs. The shards must be complete ([`check_complete`]).
 pub fn merge(dirs: &[PathBuf], out: &Path) -> Result<usize> {
+    // The output replaces its folder: it must not be one of the shards it is made from.
+    if let Ok(o) = out.canonicalize()
+        && let Some(d) = dirs.iter().find(|d| d.canonicalize().is_ok_and(|d| d == o))
+    {
+        return Err(Error::Input(planners::InputError::field(
+            Path::new("swarmbench merge"),
+            planners::FieldError::new("--out", format!("{} is one of the shard folders being merged ({}); choose another --out", out.display(), d.display())),
+        )));
+    }
     let (count, name, fingerprint, manifests) = check_complete(dirs)?;
     let mut summaries = Vec::new();
     let mut steps = Vec::new();

@@ -9,6 +9,15 @@
 //! up-to-date check ([`Staging::up_to_date`]) verifies the file list with its hashes, so a
 //! half-written folder from an older version is never mistaken for results.
 //!
+//! File systems without `RENAME_EXCHANGE` (NFS; overlayfs for a folder of the image's lower
+//! layer) get a two-rename swap: the old folder is renamed aside to `.NAME.old-…`, the new one
+//! renamed in, the old one removed. Where the old folder cannot be renamed at all (EXDEV: a
+//! directory of an overlay's lower layer), its entries are moved one by one into
+//! `.NAME.moving-…` (`manifest.json` last), the emptied folder removed, and that folder renamed
+//! to `.NAME.old-…` once complete. The names record how far a swap got, and the next run
+//! ([`recover`]) finishes or undoes it: a `.moving-` folder is moved back, an `.old-` folder
+//! is renamed back if the results folder is missing and removed otherwise.
+//!
 //! The results folder's lock ([`crate::lock`]) is held from before the up-to-date check to
 //! after the swap. Under it, leftovers of an interrupted run (staging folders, a swapped-out
 //! old folder) are removed first; shard folders (`shard-I-of-N`) inside an experiment folder
@@ -16,11 +25,30 @@
 //! folder keeps them.
 
 use crate::error::{Error, Result};
-use crate::fault;
+use crate::fault::{self, SwapFallback};
 use crate::lock::{self, FolderLock, Mode};
-use crate::manifest::{list_files, verify};
+use crate::manifest::{list_files, verify_results};
 use crate::shard::Shard;
 use std::path::{Path, PathBuf};
+use std::sync::{Mutex, MutexGuard};
+
+/// This process's staging folders that are neither committed nor removed: what a stop signal
+/// removes ([`abandon_all`]). A commit holds the lock through its swap.
+static ACTIVE: Mutex<Vec<PathBuf>> = Mutex::new(Vec::new());
+
+fn active() -> MutexGuard<'static, Vec<PathBuf>> {
+    ACTIVE.lock().unwrap_or_else(|e| e.into_inner())
+}
+
+/// Removes every uncommitted staging folder, after waiting for a swap in progress to end, and
+/// keeps every later commit from starting: the process is about to exit on a signal.
+pub fn abandon_all() {
+    let mut a = active();
+    for d in a.drain(..) {
+        let _ = std::fs::remove_dir_all(&d);
+    }
+    std::mem::forget(a);
+}
 
 /// A staging folder for one results folder, with the locks that guard it.
 #[derive(Debug)]
@@ -71,7 +99,10 @@ impl Staging {
         recover(target)?;
         let nanos = std::time::SystemTime::now().duration_since(std::time::UNIX_EPOCH).map(|d| d.as_nanos()).unwrap_or(0);
         let dir = parent.join(format!(".{}.staging-{}-{nanos}", name_of(target), std::process::id()));
+        let mut a = active();
         std::fs::create_dir(&dir).map_err(Error::io(format!("creating {} (is the output folder writable?)", dir.display())))?;
+        a.push(dir.clone());
+        drop(a);
         fault::op(&format_args!("mkdir {}", dir.display()));
         Ok(Self { target: target.to_path_buf(), dir, shard, committed: false, _locks: locks })
     }
@@ -81,13 +112,11 @@ impl Staging {
         &self.dir
     }
 
-    /// Whether the results folder holds complete results with this fingerprint. A folder
-    /// with a failed run is never up to date: the next `run` tries again.
+    /// Whether the results folder holds complete experiment results (every table listed and
+    /// verified) with this fingerprint. A folder with a failed run is never up to date: the
+    /// next `run` tries again.
     pub fn up_to_date(&self, fingerprint: &str) -> bool {
-        verify(&self.target).is_ok_and(|m| {
-            let failed = m["runs"].as_array().is_some_and(|runs| runs.iter().any(|r| r.get("failure").is_some()));
-            m["fingerprint"].as_str() == Some(fingerprint) && !failed
-        })
+        up_to_date(&self.target, fingerprint)
     }
 
     /// Writes `manifest` (with the file list and, for a shard, its index and count added) as
@@ -104,23 +133,24 @@ impl Staging {
         let json = serde_json::to_string_pretty(&m).map_err(|e| Error::Run(e.to_string()))?;
         crate::output::write_file(&self.dir.join("manifest.json"), json.as_bytes())?;
         sync_dir(&self.dir)?;
-        if self.target.exists() {
-            exchange(&self.dir, &self.target)?;
-            // The old results now sit at the staging path: keep their shard folders, drop the rest.
-            carry_shard_folders(&self.dir, &self.target)?;
-            remove_tree(&self.dir)?;
-        } else {
-            std::fs::rename(&self.dir, &self.target).map_err(Error::io(format!(
-                "renaming {} to {}",
-                self.dir.display(),
-                self.target.display()
-            )))?;
-            fault::op(&format_args!("rename {} to {}", self.dir.display(), self.target.display()));
-        }
+        let mut a = active();
+        swap_in(&self.dir, &self.target, fault::swap_fallback())?;
+        a.retain(|d| d != &self.dir);
+        drop(a);
         sync_dir(parent_of(&self.target))?;
         self.committed = true;
         Ok(())
     }
+}
+
+/// Whether `target` holds complete experiment results with `fingerprint` and no failed run
+/// ([`Staging::up_to_date`]); also usable without the lock, on a folder that cannot be
+/// written (a complete folder is only ever replaced as a whole).
+pub fn up_to_date(target: &Path, fingerprint: &str) -> bool {
+    verify_results(target).is_ok_and(|m| {
+        let failed = m["runs"].as_array().is_some_and(|runs| runs.iter().any(|r| r.get("failure").is_some()));
+        m["fingerprint"].as_str() == Some(fingerprint) && !failed
+    })
 }
 
 impl Drop for Staging {
@@ -128,26 +158,57 @@ impl Drop for Staging {
     /// left by a crash is removed by the next run's [`recover`].
     fn drop(&mut self) {
         if !self.committed {
+            let mut a = active();
             let _ = std::fs::remove_dir_all(&self.dir);
+            a.retain(|d| d != &self.dir);
         }
     }
 }
 
-/// Removes what an interrupted run of `target` left next to it (under its lock, so none of it
-/// belongs to a live process), after moving any shard folder in it back into `target`.
+/// Finishes or undoes an interrupted swap of `target` and removes what an interrupted run left
+/// next to it (under its lock, so none of it belongs to a live process), after moving any
+/// shard folder in it back into `target`.
 fn recover(target: &Path) -> Result<()> {
     let parent = parent_of(target);
-    let prefix = format!(".{}.staging-", name_of(target));
-    let Ok(rd) = std::fs::read_dir(parent) else { return Ok(()) };
-    for e in rd.flatten() {
-        let name = e.file_name().to_string_lossy().into_owned();
-        if name.starts_with(&prefix) && e.file_type().is_ok_and(|t| t.is_dir()) {
-            let stale = e.path();
-            if target.exists() {
-                carry_shard_folders(&stale, target)?;
-            }
-            remove_tree(&stale)?;
+    let name = name_of(target);
+    let leftovers = |kind: &str| -> Vec<PathBuf> {
+        let prefix = format!(".{name}.{kind}-");
+        let Ok(rd) = std::fs::read_dir(parent) else { return Vec::new() };
+        let mut v: Vec<PathBuf> = rd
+            .flatten()
+            .filter(|e| e.file_name().to_string_lossy().starts_with(&prefix) && e.file_type().is_ok_and(|t| t.is_dir()))
+            .map(|e| e.path())
+            .collect();
+        v.sort();
+        v
+    };
+    // An old folder being emptied entry by entry: put its entries back.
+    for moving in leftovers("moving") {
+        if !target.exists() {
+            std::fs::create_dir(target).map_err(Error::io(format!("recreating {}", target.display())))?;
+            fault::op(&format_args!("mkdir {}", target.display()));
         }
+        move_entries(&moving, target, true, fault::swap_fallback())?;
+        remove_tree(&moving)?;
+    }
+    // A complete old folder set aside: the swap stopped before the new one came in (restore
+    // the old one) or after (remove it).
+    for old in leftovers("old") {
+        if target.exists() {
+            carry_shard_folders(&old, target)?;
+            remove_tree(&old)?;
+        } else {
+            rename(&old, target)?;
+        }
+    }
+    for stale in leftovers("staging") {
+        if target.exists() {
+            carry_shard_folders(&stale, target)?;
+        }
+        remove_tree(&stale)?;
+    }
+    if leftovers("moving").len() + leftovers("old").len() > 0 {
+        sync_dir(parent)?;
     }
     Ok(())
 }
@@ -177,36 +238,133 @@ fn sync_dir(dir: &Path) -> Result<()> {
     Ok(())
 }
 
+/// Puts the complete folder `new` in place of `target`: one exchange where the file system
+/// has it, the two-rename swap of the module docs where it does not.
+fn swap_in(new: &Path, target: &Path, mode: Option<SwapFallback>) -> Result<()> {
+    if !target.exists() {
+        return rename(new, target);
+    }
+    if mode.is_none() {
+        match exchange(new, target) {
+            Ok(()) => {
+                fault::op(&format_args!("exchange {} and {}", new.display(), target.display()));
+                // The old results now sit at the staging path: keep their shard folders, drop the rest.
+                carry_shard_folders(new, target)?;
+                return remove_tree(new);
+            }
+            Err(e) if exchange_unsupported(&e) => {}
+            Err(e) => {
+                return Err(Error::Io { context: format!("swapping {} in for {} (renameat2 RENAME_EXCHANGE)", new.display(), target.display()), source: e })
+            }
+        }
+    }
+    let parent = parent_of(target);
+    let suffix = new.file_name().map(|n| n.to_string_lossy().rsplit("staging-").next().unwrap_or("").to_string()).unwrap_or_default();
+    let old = parent.join(format!(".{}.old-{suffix}", name_of(target)));
+    set_aside(target, &old, &parent.join(format!(".{}.moving-{suffix}", name_of(target))), mode)?;
+    sync_dir(parent)?;
+    rename(new, target)?;
+    sync_dir(parent)?;
+    carry_shard_folders(&old, target)?;
+    remove_tree(&old)
+}
+
+/// Whether `renameat2(RENAME_EXCHANGE)` failed because the file system lacks it (rather than
+/// for a reason a plain rename would share).
+fn exchange_unsupported(e: &std::io::Error) -> bool {
+    matches!(e.raw_os_error(), Some(libc::EINVAL | libc::EXDEV | libc::ENOSYS | libc::EOPNOTSUPP))
+}
+
+/// Moves the folder `target` to `old`: one rename, or entry by entry through `moving` where a
+/// directory cannot be renamed (EXDEV).
+fn set_aside(target: &Path, old: &Path, moving: &Path, mode: Option<SwapFallback>) -> Result<()> {
+    match rename_dir(target, old, mode) {
+        Ok(()) => {
+            fault::op(&format_args!("rename {} to {}", target.display(), old.display()));
+            return Ok(());
+        }
+        Err(e) if e.raw_os_error() == Some(libc::EXDEV) => {}
+        Err(e) => return Err(Error::Io { context: format!("renaming {} to {}", target.display(), old.display()), source: e }),
+    }
+    std::fs::create_dir(moving).map_err(Error::io(format!("creating {}", moving.display())))?;
+    fault::op(&format_args!("mkdir {}", moving.display()));
+    move_entries(target, moving, true, mode)?;
+    std::fs::remove_dir(target).map_err(Error::io(format!("removing the emptied {}", target.display())))?;
+    fault::op(&format_args!("rmdir {}", target.display()));
+    rename(moving, old)
+}
+
+/// Moves every entry of `from` into `to` (replacing files of the same name, merging folders),
+/// directories that cannot be renamed entry by entry, leaving `from`'s folders empty. With
+/// `manifest_last`, a top-level `manifest.json` moves last, so a folder never looks complete
+/// before it is.
+fn move_entries(from: &Path, to: &Path, manifest_last: bool, mode: Option<SwapFallback>) -> Result<()> {
+    let mut entries: Vec<_> =
+        std::fs::read_dir(from).map_err(Error::io(format!("reading {}", from.display())))?.flatten().collect();
+    entries.sort_by_key(|e| (manifest_last && e.file_name() == "manifest.json", e.file_name()));
+    for e in entries {
+        let (src, dst) = (e.path(), to.join(e.file_name()));
+        if e.file_type().is_ok_and(|t| t.is_dir()) {
+            let renamed = if dst.exists() { Err(std::io::Error::from_raw_os_error(libc::EXDEV)) } else { rename_dir(&src, &dst, mode) };
+            match renamed {
+                Ok(()) => fault::op(&format_args!("rename {} to {}", src.display(), dst.display())),
+                Err(err) if err.raw_os_error() == Some(libc::EXDEV) => {
+                    if !dst.exists() {
+                        std::fs::create_dir(&dst).map_err(Error::io(format!("creating {}", dst.display())))?;
+                        fault::op(&format_args!("mkdir {}", dst.display()));
+                    }
+                    move_entries(&src, &dst, false, mode)?;
+                    std::fs::remove_dir(&src).map_err(Error::io(format!("removing the emptied {}", src.display())))?;
+                    fault::op(&format_args!("rmdir {}", src.display()));
+                }
+                Err(err) => return Err(Error::Io { context: format!("moving {} to {}", src.display(), dst.display()), source: err }),
+            }
+        } else {
+            rename(&src, &dst)?;
+        }
+    }
+    Ok(())
+}
+
+/// A directory rename; with the `move` fallback forced it fails as on an overlay's lower
+/// layer, so the tests reach the entry-by-entry path.
+fn rename_dir(from: &Path, to: &Path, mode: Option<SwapFallback>) -> std::io::Result<()> {
+    if mode == Some(SwapFallback::Move) {
+        return Err(std::io::Error::from_raw_os_error(libc::EXDEV));
+    }
+    std::fs::rename(from, to)
+}
+
+fn rename(from: &Path, to: &Path) -> Result<()> {
+    std::fs::rename(from, to).map_err(Error::io(format!("renaming {} to {}", from.display(), to.display())))?;
+    fault::op(&format_args!("rename {} to {}", from.display(), to.display()));
+    Ok(())
+}
+
 /// Swaps two directories atomically (`renameat2(RENAME_EXCHANGE)`, Linux ≥ 3.15 on ext4,
-/// xfs, btrfs, tmpfs, overlayfs).
-fn exchange(a: &Path, b: &Path) -> Result<()> {
+/// xfs, btrfs, tmpfs, and overlayfs for folders of its upper layer).
+fn exchange(a: &Path, b: &Path) -> std::io::Result<()> {
     use std::os::unix::ffi::OsStrExt;
-    let c = |p: &Path| {
-        std::ffi::CString::new(p.as_os_str().as_bytes()).map_err(|_| Error::Run(format!("{}: a NUL byte in the path", p.display())))
-    };
+    let c = |p: &Path| std::ffi::CString::new(p.as_os_str().as_bytes()).map_err(|_| std::io::Error::from(std::io::ErrorKind::InvalidInput));
     let (ca, cb) = (c(a)?, c(b)?);
     // SAFETY: two valid NUL-terminated paths, relative to the current directory.
     let rc = unsafe { libc::renameat2(libc::AT_FDCWD, ca.as_ptr(), libc::AT_FDCWD, cb.as_ptr(), libc::RENAME_EXCHANGE) };
     if rc != 0 {
-        return Err(Error::Io {
-            context: format!(
-                "swapping {} in for {} (renameat2 RENAME_EXCHANGE; the file system must support it)",
-                a.display(),
-                b.display()
-            ),
-            source: std::io::Error::last_os_error(),
-        });
+        return Err(std::io::Error::last_os_error());
     }
-    fault::op(&format_args!("exchange {} and {}", a.display(), b.display()));
     Ok(())
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::manifest::{verify, RESULTS_TABLES};
 
     fn commit_one(target: &Path, body: &str) {
         let s = Staging::begin(target, None).unwrap();
+        for t in RESULTS_TABLES {
+            crate::output::write_file(&s.path().join(t), body.as_bytes()).unwrap();
+        }
         crate::output::write_file(&s.path().join("a.txt"), body.as_bytes()).unwrap();
         crate::output::write_file(&s.path().join("sub/b.txt"), b"b").unwrap();
         s.commit(&serde_json::json!({ "fingerprint": body })).unwrap();
@@ -225,7 +383,10 @@ mod tests {
         assert!(target.join("shard-0-of-2").is_dir(), "shard folders are carried over");
         let m = verify(&target).unwrap();
         let paths: Vec<&str> = m["files"].as_array().unwrap().iter().map(|f| f["path"].as_str().unwrap()).collect();
-        assert_eq!(paths, ["a.txt", "sub/b.txt"]);
+        assert_eq!(
+            paths,
+            ["a.txt", "outcomes.csv", "paired.csv", "steps.parquet", "sub/b.txt", "summary.csv", "summary.md", "summary.parquet"]
+        );
         let s = Staging::begin(&target, None).unwrap();
         assert!(s.up_to_date("two") && !s.up_to_date("one"));
         drop(s);
@@ -236,6 +397,72 @@ mod tests {
         // A damaged file makes the folder not up to date.
         std::fs::write(target.join("sub/b.txt"), b"c").unwrap();
         assert!(verify(&target).unwrap_err().contains("b.txt"));
+    }
+
+    /// The contents of every file under `dir`, by relative path.
+    fn contents(dir: &Path) -> Vec<(String, Vec<u8>)> {
+        list_files(dir).unwrap().into_iter().map(|f| (f.path.clone(), std::fs::read(dir.join(&f.path)).unwrap())).collect()
+    }
+
+    fn folder(dir: &Path, body: &str) {
+        for (rel, text) in [("summary.csv", body), ("deep/er/x.txt", body), ("manifest.json", body)] {
+            crate::output::write_file(&dir.join(rel), text.as_bytes()).unwrap();
+        }
+    }
+
+    #[test]
+    fn the_fallback_swaps_replace_the_folder_and_keep_shard_folders() {
+        for mode in [SwapFallback::Rename, SwapFallback::Move] {
+            let d = tempfile::tempdir().unwrap();
+            let (new, target) = (d.path().join(".exp.staging-1-2"), d.path().join("exp"));
+            folder(&target, "old");
+            crate::output::write_file(&target.join("shard-1-of-2/summary.csv"), b"s").unwrap();
+            folder(&new, "new");
+            let expected = contents(&new);
+            swap_in(&new, &target, Some(mode)).unwrap();
+            let mut got = contents(&target);
+            got.retain(|(p, _)| !p.starts_with("shard-"));
+            assert_eq!(got, expected, "{mode:?}");
+            assert!(target.join("shard-1-of-2/summary.csv").is_file(), "{mode:?}: shard folder lost");
+            let names: Vec<_> = std::fs::read_dir(d.path()).unwrap().flatten().map(|e| e.file_name()).collect();
+            assert_eq!(names, ["exp"], "{mode:?}: leftovers");
+        }
+    }
+
+    #[test]
+    fn recovery_finishes_or_undoes_an_interrupted_fallback_swap() {
+        let d = tempfile::tempdir().unwrap();
+        let target = d.path().join("exp");
+        // Interrupted while emptying the old folder entry by entry: moved back.
+        folder(&target, "old");
+        let old = contents(&target);
+        let moving = d.path().join(".exp.moving-1-2");
+        std::fs::create_dir_all(moving.join("deep")).unwrap();
+        std::fs::rename(target.join("deep/er"), moving.join("deep/er")).unwrap();
+        std::fs::rename(target.join("summary.csv"), moving.join("summary.csv")).unwrap();
+        recover(&target).unwrap();
+        assert_eq!(contents(&target), old);
+        // Interrupted after the emptied folder was removed: recreated from `moving`.
+        std::fs::create_dir(&moving).unwrap();
+        move_entries(&target, &moving, true, None).unwrap();
+        std::fs::remove_dir_all(&target).unwrap();
+        recover(&target).unwrap();
+        assert_eq!(contents(&target), old);
+        // Old folder aside, new one not in yet: restored.
+        let aside = d.path().join(".exp.old-1-2");
+        std::fs::rename(&target, &aside).unwrap();
+        std::fs::create_dir(d.path().join(".exp.staging-1-2")).unwrap();
+        recover(&target).unwrap();
+        assert_eq!(contents(&target), old);
+        // New folder in, old one still aside: the old one goes, its shard folders stay.
+        std::fs::rename(&target, &aside).unwrap();
+        crate::output::write_file(&aside.join("shard-0-of-2/x"), b"s").unwrap();
+        folder(&target, "new");
+        recover(&target).unwrap();
+        assert_eq!(std::fs::read(target.join("summary.csv")).unwrap(), b"new");
+        assert!(target.join("shard-0-of-2/x").is_file());
+        let names: Vec<_> = std::fs::read_dir(d.path()).unwrap().flatten().map(|e| e.file_name()).collect();
+        assert_eq!(names, ["exp"]);
     }
 
     #[test]

@@ -76,7 +76,18 @@ fn line_of(text: &str, byte: usize) -> usize {
     text.as_bytes()[..byte.min(text.len())].iter().filter(|&&b| b == b'\n').count() + 1
 }
 
-/// Reads a file, mapping I/O errors to [`InputError::Io`].
+/// The largest input file read (scenario, experiment, instance): far above any real one, and
+/// a bound on what a device like /dev/zero or a wrong path can make the harness read.
+pub const MAX_INPUT_BYTES: u64 = 256 << 20;
+
+/// Reads a text file of at most [`MAX_INPUT_BYTES`], mapping I/O errors to [`InputError::Io`].
 pub fn read_file(file: &std::path::Path) -> Result<String, InputError> {
-    std::fs::read_to_string(file).map_err(|source| InputError::Io { file: file.to_path_buf(), source })
+    use std::io::Read;
+    let io = |source| InputError::Io { file: file.to_path_buf(), source };
+    let mut bytes = Vec::new();
+    std::fs::File::open(file).and_then(|f| f.take(MAX_INPUT_BYTES + 1).read_to_end(&mut bytes)).map_err(io)?;
+    if bytes.len() as u64 > MAX_INPUT_BYTES {
+        return Err(io(std::io::Error::other(format!("larger than {} MiB, not an input file", MAX_INPUT_BYTES >> 20))));
+    }
+    String::from_utf8(bytes).map_err(|e| io(std::io::Error::new(std::io::ErrorKind::InvalidData, format!("not UTF-8 text ({e})"))))
 }

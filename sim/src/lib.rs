@@ -15,6 +15,7 @@ pub mod export;
 pub mod external;
 pub mod metrics;
 pub mod outcome;
+pub mod plan_check;
 pub mod plant;
 pub mod records;
 pub mod registry;

@@ -105,6 +105,12 @@ pub fn run_with_plant(
             break false;
         }
         check_plans(&plans, n, hz.stages, label)?;
+        if let Some((i, why)) =
+            plans.iter().enumerate().find_map(|(i, p)| crate::plan_check::check_prediction(&p.prediction, &measured[i], h).err().map(|e| (i, e)))
+        {
+            failure = Some(format!("planner `{label}` at step {step}: UAV {i}'s plan is not consistent: {why}"));
+            break false;
+        }
         observer.planned(step, planner)?;
         let mut inputs = Vec::with_capacity(n);
         let predictions: Vec<&Trajectory> = plans.iter().map(|p| &p.prediction).collect();

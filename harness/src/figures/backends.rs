@@ -55,7 +55,7 @@ pub fn both(stem: &Path, size: Size, fig: &impl Figure) -> Result<Vec<PathBuf>> 
     if let Err(e) = drawn {
         // The backend saves what it has on drop; do not leave that half-drawn file behind.
         let _ = std::fs::remove_file(&png);
-        return Err(e);
+        return Err(Error::Run(format!("writing {}: {e}", png.display())));
     }
     crate::fault::op(&format_args!("write {}", png.display()));
     Ok(vec![png, svg])

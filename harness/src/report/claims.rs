@@ -37,7 +37,21 @@ pub struct Measure {
 impl Claim {
     /// The claim with the number its verdict rests on.
     pub fn measured(self, name: &'static str, value: f64) -> Self {
-        Self { measure: Some(Measure { name, value }), ..self }
+        let c = Self { measure: Some(Measure { name, value }), ..self };
+        if value.is_finite() {
+            c
+        } else {
+            c.no_data()
+        }
+    }
+
+    /// The claim without a verdict: its "yes" or "no" becomes "no data".
+    fn no_data(self) -> Self {
+        let text = match [": yes", ": no"].iter().filter_map(|w| self.text.find(w).map(|k| (k, w.len()))).min() {
+            Some((k, len)) => format!("{}: no data{}", &self.text[..k], &self.text[k + len..]),
+            None => self.text,
+        };
+        Self { text, holds: None, ..self }
     }
 }
 
@@ -48,8 +62,16 @@ impl std::fmt::Display for Claim {
 }
 
 /// A checkable claim: `text` gets "yes" or "no" for `cond`.
+/// A sentence that quotes a missing or non-finite number (`NaN`, `inf`) gets no verdict: a
+/// comparison with it is no evidence either way.
 pub fn holds(cond: bool, text: impl FnOnce(&str) -> String) -> Claim {
-    Claim { text: text(yes(cond)), holds: Some(cond), measure: None }
+    let c = Claim { text: text(yes(cond)), holds: Some(cond), measure: None };
+    let quotes_no_number = c.text.split(|ch: char| !ch.is_alphanumeric()).any(|w| matches!(w, "inf" | "NaN"));
+    if quotes_no_number {
+        c.no_data()
+    } else {
+        c
+    }
 }
 
 /// `c`, but with no verdict unless every value it rests on was measured (a planner absent from
@@ -58,7 +80,7 @@ pub fn known(values: &[f64], c: Claim) -> Claim {
     if values.iter().all(|v| v.is_finite()) {
         c
     } else {
-        Claim { holds: None, ..c }
+        c.no_data()
     }
 }
 

@@ -44,7 +44,7 @@ fn completeness(dir: &Path, expected_runs: Option<usize>) -> Completeness {
     if !dir.join("summary.csv").exists() && !dir.join("manifest.json").exists() {
         return Completeness::Missing;
     }
-    if let Err(e) = crate::manifest::verify(dir) {
+    if let Err(e) = crate::manifest::verify_results(dir) {
         return Completeness::Partial(format!("the folder does not match its manifest ({e})"));
     }
     let t = match SummaryTable::read(&dir.join("summary.csv")) {

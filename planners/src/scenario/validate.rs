@@ -260,6 +260,15 @@ pub fn scenario(s: &Scenario) -> Check {
             format!("the cap allows {steps:.3e} control steps of Δ = {} s, expected at most 1e7", s.horizon.control_period_s),
         ));
     }
+    if steps < 1.0 {
+        return Err(FieldError::new(
+            "termination.time_cap_s",
+            format!(
+                "{:e} s is shorter than one control period Δ = {} s: no step would be flown; expected at least Δ",
+                s.termination.time_cap_s, s.horizon.control_period_s
+            ),
+        ));
+    }
     bounds(&s.bounds)?;
     weights(&s.weights)?;
     penalty(&s.penalty)?;

@@ -1,0 +1,82 @@
+//! How much memory an experiment's records will take, checked before any run starts: every
+//! run's step records stay in memory until the tables and figures are written, so an
+//! experiment larger than the machine fails only after hours, or takes the machine down.
+//!
+//! The estimate is Σ over runs of steps × UAVs × bytes per UAV-step, with steps = time cap / Δ
+//! (the most a run can fly). Bytes per UAV-step: the record itself, and with
+//! `record_predictions` its N + 1 predicted positions and its obstacle and neighbour distance
+//! lists, times [`TABLE_FACTOR`] for the step table built from the records at the end.
+//! [`MEASURED_BYTES_PER_UAV_STEP`] is what `tests/hostile_input.rs` measures on this machine
+//! for the paper scenario (its summary's peak RSS over a serial sweep), which the formula is
+//! checked against.
+
+use crate::experiment::RunSpec;
+use sim::records::StepRecord;
+
+/// The share of the machine's memory an experiment may take.
+pub const MAX_SHARE_OF_RAM: f64 = 0.5;
+/// Building the step table (columns, list columns, Parquet bytes) about doubles the records.
+pub const TABLE_FACTOR: f64 = 2.0;
+/// Measured on the paper scenario (3 UAVs, N = 20 stages, 6 obstacles) with predictions kept.
+pub const MEASURED_BYTES_PER_UAV_STEP: f64 = 1900.0;
+
+/// Estimated peak bytes per UAV-step of one run.
+pub fn bytes_per_uav_step(run: &RunSpec, record_predictions: bool) -> f64 {
+    let s = &run.scenario;
+    let base = std::mem::size_of::<StepRecord>() as f64;
+    let lists = if record_predictions {
+        // 24 bytes per predicted position, 8 per distance, 16 of allocator overhead per list.
+        24.0 * (s.horizon.stages + 1) as f64 + 8.0 * (s.obstacles.len() + s.n_uavs().saturating_sub(1)) as f64 + 48.0
+    } else {
+        0.0
+    };
+    TABLE_FACTOR * (base + lists)
+}
+
+/// UAV-steps of one run at most (its time cap in control periods, times its UAVs).
+pub fn uav_steps(run: &RunSpec) -> f64 {
+    let s = &run.scenario;
+    (s.termination.time_cap_s / s.horizon.control_period_s).round() * s.n_uavs() as f64
+}
+
+/// The estimated peak of `runs`' records, in bytes.
+pub fn estimate(runs: &[&RunSpec], record_predictions: bool) -> f64 {
+    runs.iter().map(|r| uav_steps(r) * bytes_per_uav_step(r, record_predictions)).sum()
+}
+
+/// MemTotal of /proc/meminfo in bytes (`None` where there is none).
+pub fn total_ram() -> Option<f64> {
+    let text = std::fs::read_to_string("/proc/meminfo").ok()?;
+    let line = text.lines().find(|l| l.starts_with("MemTotal:"))?;
+    let kb: f64 = line.split_whitespace().nth(1)?.parse().ok()?;
+    Some(kb * 1024.0)
+}
+
+/// Refuses `runs` when their estimate exceeds [`MAX_SHARE_OF_RAM`] of `ram` bytes; the error
+/// gives the estimate, how it is made, and the options that shrink it.
+pub fn check(runs: &[&RunSpec], record_predictions: bool, ram: f64) -> Result<f64, String> {
+    let need = estimate(runs, record_predictions);
+    if need <= MAX_SHARE_OF_RAM * ram {
+        return Ok(need);
+    }
+    let steps: f64 = runs.iter().map(|r| uav_steps(r)).sum();
+    let gib = |b: f64| b / (1u64 << 30) as f64;
+    let mut options = Vec::new();
+    if record_predictions {
+        let lean = estimate(runs, false);
+        options.push(format!("`record_predictions = false` in the experiment file ({:.1} GiB)", gib(lean)));
+    }
+    let shards = (need / (MAX_SHARE_OF_RAM * ram)).ceil().max(2.0) as usize;
+    options.push(format!("`swarmbench run --shard I/{shards}` for I = 0..{shards} and `swarmbench merge` (each shard holds about 1/{shards})"));
+    options.push("fewer sweep values, instances or seeds, or a shorter time_cap_s".into());
+    Err(format!(
+        "the {} runs would hold about {:.1} GiB of step records ({:.3e} UAV-steps at up to {:.0} bytes each), more than {:.0} % of this machine's {:.1} GiB; shrink it with {}",
+        runs.len(),
+        gib(need),
+        steps,
+        runs.iter().map(|r| bytes_per_uav_step(r, record_predictions)).fold(0.0, f64::max),
+        MAX_SHARE_OF_RAM * 100.0,
+        gib(ram),
+        options.join(", or ")
+    ))
+}
