@@ -317,7 +317,8 @@ fn expansion_and_memory_are_checked_before_anything_runs() {
         ),
     )
     .unwrap();
-    let o = run_with(&["run", e.to_str().unwrap(), "--out", d.path().join("R").to_str().unwrap()], Stdio::piped(), Duration::from_secs(300));
+    let o =
+        run_with(&["run", e.to_str().unwrap(), "--out", d.path().join("R").to_str().unwrap()], Stdio::piped(), Duration::from_secs(300));
     assert_eq!(o.status.code(), Some(2), "{}", text(&o));
     let err = String::from_utf8_lossy(&o.stderr);
     assert!(err.contains("GiB of step records") && err.contains("record_predictions = false") && err.contains("--shard"), "{}", text(&o));
@@ -330,7 +331,11 @@ fn low_cases_give_clear_errors_or_correct_results() {
     // gen --time-cap 1e-300: no step could be flown.
     let o = run(&["gen", "--uavs", "3", "--time-cap", "1e-300"]);
     assert_eq!(o.status.code(), Some(2), "{}", text(&o));
-    assert!(String::from_utf8_lossy(&o.stderr).contains("time_cap_s") && String::from_utf8_lossy(&o.stderr).contains("control period"), "{}", text(&o));
+    assert!(
+        String::from_utf8_lossy(&o.stderr).contains("time_cap_s") && String::from_utf8_lossy(&o.stderr).contains("control period"),
+        "{}",
+        text(&o)
+    );
     // solve --instance /dev/zero: a bounded read.
     let o = run_with(&["solve", "--instance", "/dev/zero"], Stdio::piped(), Duration::from_secs(60));
     assert_eq!(o.status.code(), Some(2), "{}", text(&o));
@@ -338,7 +343,11 @@ fn low_cases_give_clear_errors_or_correct_results() {
     // list outside the repository: the planners, and no experiments folder is no error.
     let o = Command::new(BIN).arg("list").current_dir(d.path()).output().unwrap();
     assert_eq!(o.status.code(), Some(0), "{}", text(&o));
-    assert!(String::from_utf8_lossy(&o.stdout).contains("dnmpc") && String::from_utf8_lossy(&o.stdout).contains("experiments: none"), "{}", text(&o));
+    assert!(
+        String::from_utf8_lossy(&o.stdout).contains("dnmpc") && String::from_utf8_lossy(&o.stdout).contains("experiments: none"),
+        "{}",
+        text(&o)
+    );
     // Only the hash differs: said so.
     let e = experiment(&d.path().join("e"), &short(0.2), "dnmpc");
     let out = d.path().join("R");
@@ -350,7 +359,7 @@ fn low_cases_give_clear_errors_or_correct_results() {
     bytes[last] = if bytes[last] == b'x' { b'y' } else { b'x' };
     let keep = std::fs::read(&md).unwrap();
     std::fs::write(&md, &bytes).unwrap();
-    let err = harness::manifest::verify(&out.join("paper_3uav")).unwrap_err();
+    let err = harness::results::manifest::verify(&out.join("paper_3uav")).unwrap_err();
     assert!(err.contains("SHA-256") && err.contains("the size") && !err.contains("expected"), "{err}");
     std::fs::write(&md, keep).unwrap();
     // An up-to-date results folder on a read-only file system: `run` succeeds.

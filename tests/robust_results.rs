@@ -59,11 +59,11 @@ fn complete(dir: &Path) -> String {
     let mut listed: Vec<String> = Vec::new();
     for f in files {
         let rel = f["path"].as_str().unwrap();
-        let (bytes, sha) = harness::manifest::sha256_file(&dir.join(rel)).unwrap_or_else(|e| panic!("{rel}: {e}"));
+        let (bytes, sha) = harness::results::manifest::sha256_file(&dir.join(rel)).unwrap_or_else(|e| panic!("{rel}: {e}"));
         assert_eq!((bytes, sha.as_str()), (f["bytes"].as_u64().unwrap(), f["sha256"].as_str().unwrap()), "{rel} differs from the manifest");
         listed.push(rel.to_string());
     }
-    let mut present: Vec<String> = harness::manifest::list_files(dir).unwrap().into_iter().map(|f| f.path).collect();
+    let mut present: Vec<String> = harness::results::manifest::list_files(dir).unwrap().into_iter().map(|f| f.path).collect();
     present.sort();
     listed.sort();
     assert_eq!(present, listed, "files not in the manifest in {}", dir.display());
@@ -154,7 +154,11 @@ fn interrupt_every_operation(root: &Path, env: &[(&str, String)], prepare: &dyn 
         } else if k % 2 == 1 {
             // Between the two renames of a fallback swap: the next run puts A back first.
             let o = run(&["run", a.to_str().unwrap(), "--out", out.to_str().unwrap()], env);
-            assert!(o.status.success() && String::from_utf8_lossy(&o.stdout).contains("up to date"), "k = {k}: A not restored: {}", text(&o));
+            assert!(
+                o.status.success() && String::from_utf8_lossy(&o.stdout).contains("up to date"),
+                "k = {k}: A not restored: {}",
+                text(&o)
+            );
             assert_eq!(complete(&dir), fp_a, "k = {k}");
         }
         let o = run(&["run", b.to_str().unwrap(), "--out", out.to_str().unwrap()], env);
@@ -263,7 +267,10 @@ fn results_in_an_overlay_lower_layer_are_replaced_and_survive_every_interruption
     interrupt_every_operation(
         root.path(),
         &[],
-        &move |out| CopyInto { out: out.to_path_buf(), mount: Some(base.join(format!("layers-{}", out.file_name().unwrap().to_string_lossy()))) },
+        &move |out| CopyInto {
+            out: out.to_path_buf(),
+            mount: Some(base.join(format!("layers-{}", out.file_name().unwrap().to_string_lossy()))),
+        },
         2,
     );
 }
@@ -398,7 +405,7 @@ fn a_manifest_that_omits_a_table_is_partial_and_merge_refuses_its_own_input_and_
     m["files"].as_array_mut().unwrap().retain(|f| f["path"] != "summary.csv");
     std::fs::write(&manifest, serde_json::to_string_pretty(&m).unwrap()).unwrap();
     std::fs::write(dir.join("summary.csv"), "planner\nedited\n").unwrap();
-    let err = harness::manifest::verify_results(&dir).unwrap_err();
+    let err = harness::results::manifest::verify_results(&dir).unwrap_err();
     assert!(err.contains("summary.csv"), "{err}");
     let o = run(&["run", e.to_str().unwrap(), "--out", out.to_str().unwrap()], &[]);
     assert!(o.status.success() && !String::from_utf8_lossy(&o.stdout).contains("up to date"), "{}", text(&o));

@@ -59,10 +59,8 @@ fn stop_signals_end_planners_grandchildren_and_staging_with_128_plus_the_signal(
     let quick = experiment(&root.path().join("quick"), "ok", 0.4, &root.path().join("unused.pid"), 0.0);
     let o = Command::new(BIN).args(["run", quick.to_str().unwrap(), "--out", out.to_str().unwrap()]).output().unwrap();
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
-    harness::manifest::verify_results(&out.join("stop")).unwrap();
-    for (signal, code, mode) in
-        [("TERM", 143, "grandchild"), ("INT", 130, "detached_grandchild"), ("HUP", 129, "grandchild")]
-    {
+    harness::results::manifest::verify_results(&out.join("stop")).unwrap();
+    for (signal, code, mode) in [("TERM", 143, "grandchild"), ("INT", 130, "detached_grandchild"), ("HUP", 129, "grandchild")] {
         let pid_file = root.path().join(format!("pids-{signal}"));
         let long = experiment(&root.path().join(format!("long-{signal}")), mode, 60.0, &pid_file, 0.01);
         let mut child = Command::new(BIN)
@@ -91,6 +89,7 @@ fn stop_signals_end_planners_grandchildren_and_staging_with_128_plus_the_signal(
             assert!(wait_for(Duration::from_secs(5), || dead(*p)), "signal {signal} ({mode}): process {p} survived swarmbench");
         }
         assert_eq!(entries(&out), [".stop.lock", "stop"], "signal {signal}: staging left behind");
-        harness::manifest::verify_results(&out.join("stop")).unwrap_or_else(|e| panic!("signal {signal}: old results damaged: {e}"));
+        harness::results::manifest::verify_results(&out.join("stop"))
+            .unwrap_or_else(|e| panic!("signal {signal}: old results damaged: {e}"));
     }
 }

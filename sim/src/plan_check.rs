@@ -34,8 +34,10 @@ fn within(name: &str, got: &Vec3, want: &Vec3, slack: &Vec3, scale: f64) -> Resu
 pub fn check_prediction(prediction: &Trajectory, start: &UavState, h: f64) -> Result<(), String> {
     let (p, v, a) = (&prediction.p, &prediction.v, &prediction.a);
     let zero = Vec3::zeros();
-    within("prediction.p[0]", &p[0], &start.p, &zero, start.p.norm()).map_err(|e| format!("{e}: the prediction must start at the observed position"))?;
-    within("prediction.v[0]", &v[0], &start.v, &zero, start.v.norm()).map_err(|e| format!("{e}: the prediction must start at the observed velocity"))?;
+    within("prediction.p[0]", &p[0], &start.p, &zero, start.p.norm())
+        .map_err(|e| format!("{e}: the prediction must start at the observed position"))?;
+    within("prediction.v[0]", &v[0], &start.v, &zero, start.v.norm())
+        .map_err(|e| format!("{e}: the prediction must start at the observed velocity"))?;
     for q in 0..a.len() {
         let dv = a[q] * h;
         let scale_v = v[q].norm() + dv.norm();

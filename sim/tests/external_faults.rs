@@ -329,9 +329,14 @@ fn an_absurd_solve_time_is_refused() {
 fn timeouts_of_any_size_are_range_checked_without_panicking() {
     let s = scenario();
     let ctx = planners::BuildContext { base_dir: Path::new(env!("CARGO_MANIFEST_DIR")).join("tests"), run_dir: None, allow_external: true };
-    for (field, value) in
-        [("timeout_s", "1e300"), ("timeout_s", "inf"), ("startup_timeout_s", "1.9e19"), ("timeout_s", "-1"), ("timeout_s", "nan"), ("timeout_s", "0")]
-    {
+    for (field, value) in [
+        ("timeout_s", "1e300"),
+        ("timeout_s", "inf"),
+        ("startup_timeout_s", "1.9e19"),
+        ("timeout_s", "-1"),
+        ("timeout_s", "nan"),
+        ("timeout_s", "0"),
+    ] {
         let table: toml::Table =
             toml::from_str(&format!("command = [\"python3\", \"fixtures/fault_planner.py\", \"ok\"]\n{field} = {value}")).unwrap();
         let err = sim::registry::build("external", &s, &table, &ctx).err().unwrap_or_else(|| panic!("{field} = {value} accepted"));

@@ -59,7 +59,11 @@ pub const MAX_TIMEOUT_S: f64 = 86_400.0;
 
 impl Default for ExternalParams {
     fn default() -> Self {
-        Self { command: Vec::new(), cwd: None, env: BTreeMap::new(), params: toml::Table::new(),
+        Self {
+            command: Vec::new(),
+            cwd: None,
+            env: BTreeMap::new(),
+            params: toml::Table::new(),
             timeout_s: 10.0,
             startup_timeout_s: 30.0,
             fingerprint: Vec::new(),
@@ -141,11 +145,8 @@ fn find_program(program: &str, cwd: &Path) -> Result<PathBuf, String> {
 /// machine's, like the compiler, and shards run on different machines must still merge. A
 /// `fingerprint` entry that does not exist is an error naming it.
 pub fn input_files(p: &ExternalParams, cwd: &Path) -> Result<Vec<PathBuf>, FieldError> {
-    let mut files: Vec<PathBuf> = p.command.iter().enumerate()
-        .filter(|(k, a)| *k > 0 || a.contains('/'))
-        .map(|(_, a)| cwd.join(a))
-        .filter(|f| f.is_file())
-        .collect();
+    let mut files: Vec<PathBuf> =
+        p.command.iter().enumerate().filter(|(k, a)| *k > 0 || a.contains('/')).map(|(_, a)| cwd.join(a)).filter(|f| f.is_file()).collect();
     for (k, f) in p.fingerprint.iter().enumerate() {
         let path = cwd.join(f);
         if !path.is_file() {

@@ -82,7 +82,10 @@ pub enum RecvError {
 #[derive(Debug, Clone, PartialEq)]
 pub enum SendError {
     /// The program did not take the line before the deadline: `written` of `total` bytes went.
-    Timeout { written: usize, total: usize },
+    Timeout {
+        written: usize,
+        total: usize,
+    },
     /// The program closed its stdin (it has ended, typically).
     Closed,
     Io(String),
@@ -202,8 +205,7 @@ impl Process {
             if l.closed {
                 return Err("the harness is shutting down".into());
             }
-            let child =
-                command.spawn().map_err(|e| format!("`{}` (cwd {}): {e}", program.display(), spec.cwd.display()))?;
+            let child = command.spawn().map_err(|e| format!("`{}` (cwd {}): {e}", program.display(), spec.cwd.display()))?;
             l.groups.push((child.id() as i32, marker.clone()));
             child
         };
