@@ -22,6 +22,7 @@ pub mod experiment;
 pub mod platform;
 pub mod render;
 pub mod results;
+pub mod signals;
 pub mod solvers;
 pub mod stats;
 

@@ -37,6 +37,7 @@
 //! ```
 
 pub mod families;
+pub mod memory_estimate;
 pub mod runs;
 pub mod scenario_gen;
 pub mod sweep;
@@ -96,6 +97,9 @@ pub struct Experiment {
     pub scenario_sha256: String,
     /// SHA-256 of the experiment file's bytes.
     pub experiment_sha256: String,
+    /// SHA-256 over the files the external planners depend on (program, script arguments,
+    /// `fingerprint` lists; see [`programs_sha256`]); `None` without external planners.
+    pub programs_sha256: Option<String>,
     pub parallel: bool,
     /// Which set of the file this is: what `make reproduce` runs or the documented full set.
     pub size: Size,
@@ -246,6 +250,7 @@ impl Experiment {
             description: raw.description,
             scenario_sha256: scenario_hash(&source.text, sweep.as_ref(), family.is_some(), &instance_texts),
             experiment_sha256: sha256_hex(text.as_bytes()),
+            programs_sha256: programs_sha256(file, &runs)?,
             scenario_file: source.file,
             scenario: source.scenario,
             parallel: raw.parallel,
@@ -258,6 +263,32 @@ impl Experiment {
             runs,
         })
     }
+}
+
+/// SHA-256 over (path, SHA-256 of contents) of every file the experiment's external planners
+/// depend on ([`sim::external::planner::input_files`]), so that editing a planner's script or
+/// one of its listed modules reruns the experiment; `None` without external planners.
+fn programs_sha256(file: &Path, runs: &[RunSpec]) -> Result<Option<String>, InputError> {
+    let base = file.parent().unwrap_or(Path::new("."));
+    let mut files = std::collections::BTreeSet::new();
+    let mut any = false;
+    for r in runs.iter().filter(|r| r.kind == <sim::external::ExternalKind as planners::PlannerKind>::NAME) {
+        any = true;
+        let p: sim::external::ExternalParams = planners::planner::parse_params(&r.params).map_err(|e| InputError::field(file, e))?;
+        let cwd = sim::external::planner::working_dir(&p, base);
+        let listed = sim::external::planner::input_files(&p, &cwd)
+            .map_err(|e| InputError::field(file, FieldError::new(format!("planner.params.{}", e.field), e.reason)))?;
+        files.extend(listed);
+    }
+    if !any {
+        return Ok(None);
+    }
+    let mut text = String::new();
+    for f in files {
+        let (_, sha) = crate::results::manifest::sha256_file(&f).map_err(|source| InputError::Io { file: f.clone(), source })?;
+        text += &format!("{}={sha}\n", f.display());
+    }
+    Ok(Some(sha256_hex(text.as_bytes())))
 }
 
 /// With `refuse`, an experiment naming an external planner is bad input (exit 2): such a

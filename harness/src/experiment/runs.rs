@@ -79,6 +79,24 @@ impl Plan<'_> {
             Some(sw) => (0..sw.values.len()).map(Some).collect(),
             None => vec![None],
         };
+        let n_instances = self.family.map_or(1, |(f, _)| match f.instances {
+            super::families::Instances::Count(n) => n,
+            super::families::Instances::All => 1,
+        });
+        let total = values.len().saturating_mul(n_instances).saturating_mul(self.seeds.len()).saturating_mul(self.planners.len());
+        if total > MAX_RUNS {
+            let field = if n_instances > 1 { "family.instances" } else { "sweep.values" };
+            return Err(self.bad(
+                field,
+                format!(
+                    "the experiment expands into {total} runs ({} sweep values × {n_instances} instances × {} seeds × {} planners), more than {MAX_RUNS}; split it into several experiment files",
+                    values.len(),
+                    self.seeds.len(),
+                    self.planners.len()
+                ),
+            ));
+        }
+        let mut progress = Expansion::new(self.file, total);
         let mut runs = Vec::new();
         let mut instance_texts = Vec::new();
         for value in values {
@@ -94,6 +112,7 @@ impl Plan<'_> {
                 for &seed in self.seeds {
                     for (k, p) in self.planners.iter().enumerate() {
                         runs.push(self.build(k, p, &flight, tag.as_ref(), seed, &comm, value, overrides.planner.as_ref())?);
+                        progress.tick(runs.len());
                     }
                 }
             }
@@ -187,5 +206,32 @@ impl Plan<'_> {
             sweep: self.sweep.zip(value).map(|(sw, vi)| sw.cell(vi)),
             family: tag.cloned(),
         })
+    }
+}
+
+/// The most runs one experiment file may expand into (family instances × sweep values × seeds
+/// × planners): each is built and checked when the file is loaded and kept in memory.
+pub const MAX_RUNS: usize = 100_000;
+
+/// Progress of a long expansion, on stderr once it has taken a second, then every second.
+struct Expansion<'a> {
+    file: &'a Path,
+    total: usize,
+    started: std::time::Instant,
+    last: Option<std::time::Instant>,
+}
+
+impl<'a> Expansion<'a> {
+    fn new(file: &'a Path, total: usize) -> Self {
+        Self { file, total, started: std::time::Instant::now(), last: None }
+    }
+
+    fn tick(&mut self, done: usize) {
+        let now = std::time::Instant::now();
+        let since = self.last.unwrap_or(self.started);
+        if now - since >= std::time::Duration::from_secs(1) {
+            self.last = Some(now);
+            eprintln!("swarmbench: expanding {}: {done} of {} runs built and checked", self.file.display(), self.total);
+        }
     }
 }
