@@ -36,6 +36,7 @@ pub mod plan;
 pub mod planner;
 pub mod scenario;
 pub mod solver;
+pub mod template;
 #[cfg(test)]
 pub(crate) mod testing;
 pub mod timing;

@@ -17,6 +17,7 @@ pub const PLANNERS: &[PlannerEntry] = &[
     PlannerEntry::of::<planners::luis_qp::LuisQpKind>(),
     PlannerEntry::of::<planners::hybrid_astar::HybridAstarKind>(),
     PlannerEntry::of::<crate::external::ExternalKind>(),
+    PlannerEntry::of::<planners::template::TemplateKind>(),
 ];
 
 /// Planners that exist but are not in this build, with the reason (named in the error).

@@ -35,6 +35,22 @@ fn luis_qp_reaches_the_targets_without_obstacles() {
     assert_eq!(f.constraints, 270, "{f:?}");
 }
 
+/// The skeleton a newcomer copies (`planners/src/template/`) flies through the registry
+/// like any planner and arrives, so the page cannot go stale.
+#[test]
+fn the_template_planner_reaches_the_targets_without_obstacles() {
+    let mut s = scenarios::load("paper_3uav.toml");
+    s.obstacles.clear();
+    let f = flight("template", &s, toml::Table::new());
+    assert!(f.reached, "{f:?}");
+    assert_eq!(f.outcome.as_str(), "success", "{f:?}");
+    assert!(f.t_final_s < s.termination.time_cap_s, "{f:?}");
+    assert!(f.min_inter_uav_distance >= s.safety.xi_pr, "{f:?}");
+    // A gain the law cannot fly with is an error naming the field.
+    let e = sim::registry::planner("template", &s, &toml::toml! { k_p = -1.0 }).err().expect("k_p < 0 accepted");
+    assert_eq!(e.field, "k_p");
+}
+
 #[test]
 fn hybrid_astar_reaches_the_paper_targets_safely() {
     let s = scenarios::load("paper_3uav.toml");

@@ -36,6 +36,7 @@ fn bad_tables(kind: &str) -> Vec<(toml::Table, &'static str)> {
         "luis_qp" => vec![backup(), (toml::toml! { steps = 0 }, "steps"), (toml::toml! { step_s = -0.2 }, "step_s"), unknown()],
         "apf" => vec![(toml::toml! { k_p = -1.0 }, "k_p"), (toml::toml! { obstacle_influence_m = 0.0 }, "obstacle_influence_m"), unknown()],
         "hybrid_astar" => vec![(toml::toml! { cell_m = -1.0 }, "cell_m"), (toml::toml! { replan_every = 0 }, "replan_every"), unknown()],
+        "template" => vec![(toml::toml! { k_p = -1.0 }, "k_p"), (toml::toml! { k_v = -0.5 }, "k_v"), unknown()],
         "external" => vec![
             (toml::Table::new(), "command"),
             (toml::toml! { command = ["python3"] timeout_s = 0.0 }, "timeout_s"),
