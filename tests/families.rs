@@ -133,7 +133,7 @@ fn a_full_set_run_is_recorded_as_such_and_reported_complete() {
     assert_eq!(manifest["isolation"]["pinned_cpus"].as_array().unwrap().len() as u64, if workers > 1 { workers } else { 0 });
     // The report counts the full set's two runs as the complete experiment, not as a partial
     // folder of the one-instance set.
-    let text = harness::report::write_report(&exps, &results).unwrap();
+    let text = harness::report::write_report(&exps, &results).unwrap().text;
     assert!(!text.contains("Partial results"), "{text}");
     assert!(text.contains("2 instances of the `antipodal` family"), "{text}");
 }

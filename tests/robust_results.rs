@@ -261,9 +261,17 @@ fn report_marks_partial_results_and_states_no_verdict_on_them() {
         assert!(o.status.success(), "{}", text(&o));
         std::fs::read_to_string(results.join("REPORT.md")).unwrap()
     };
-    assert!(!report().contains("Partial results"));
-    // A run killed while writing (as before this fix): a table present, the rest not.
+    let whole = report();
+    assert!(!whole.contains("Partial results"));
+    // The Parquet tables are not committed: without them the verdicts come from the CSVs.
     std::fs::remove_file(results.join("paper_3uav/steps.parquet")).unwrap();
+    std::fs::remove_file(results.join("paper_3uav/summary.parquet")).unwrap();
+    assert_eq!(report(), whole);
+    // A table that is there but differs from the manifest (a run killed while writing) is
+    // partial, named, with no verdict.
+    let csv = results.join("paper_3uav/summary.csv");
+    let text = std::fs::read_to_string(&csv).unwrap();
+    std::fs::write(&csv, &text[..text.len() / 2]).unwrap();
     let r = report();
-    assert!(r.contains("Partial results") && r.contains("steps.parquet"), "{r}");
+    assert!(r.contains("Partial results") && r.contains("summary.csv"), "{r}");
 }

@@ -9,6 +9,7 @@ use clap::builder::RangedU64ValueParser;
 use clap::{Parser, Subcommand};
 use planners::nlp::{objective::Workspace, solve_instance, Instance};
 use planners::solver::{Native, Settings};
+use planners::InputError;
 use std::io::IsTerminal;
 use std::path::PathBuf;
 
@@ -42,11 +43,13 @@ struct Cli {
 
 #[derive(Debug, Subcommand)]
 enum Command {
-    /// Run an experiment file and write its results into OUT/<experiment name>/.
+    /// Run an experiment and write its results into OUT/<experiment name>/, replacing what is
+    /// there. EXPERIMENT is a file, or a name as `list` prints it.
     Run {
         experiment: PathBuf,
-        #[arg(long, default_value = "results")]
-        out: PathBuf,
+        /// The results folder [default: $SWARMBENCH_OUT, else `results`, the committed results].
+        #[arg(long)]
+        out: Option<PathBuf>,
         /// Write every K-th step's per-UAV NLP instances (JSON) into OUT/<name>/instances/.
         #[arg(long, value_name = "K", value_parser = RangedU64ValueParser::<usize>::new().range(1..=10_000_000))]
         dump_instances: Option<usize>,
@@ -79,17 +82,20 @@ enum Command {
     /// Compare two results folders' summary and step tables in every non-timing column
     /// (e.g. a merged sharded run against an unsharded one); exit 1 if any cell differs.
     Compare { a: PathBuf, b: PathBuf },
-    /// List the registered planners and the experiment files.
+    /// List the registered planners and the experiments.
     List {
-        #[arg(long, default_value = "experiments")]
-        experiments: PathBuf,
+        /// The experiments folder [default: ./experiments, else the source tree's].
+        #[arg(long)]
+        experiments: Option<PathBuf>,
     },
-    /// Regenerate results/REPORT.md from the results folders.
+    /// Regenerate REPORT.md in the results folder from the results folders.
     Report {
-        #[arg(long, default_value = "experiments")]
-        experiments: PathBuf,
-        #[arg(long, default_value = "results")]
-        results: PathBuf,
+        /// The experiments folder [default: ./experiments, else the source tree's].
+        #[arg(long)]
+        experiments: Option<PathBuf>,
+        /// The results folder [default: $SWARMBENCH_OUT, else `results`].
+        #[arg(long)]
+        results: Option<PathBuf>,
     },
     /// Compare solver backends on dumped NLP instances: `solvers instances|run|compare`.
     Solvers {
@@ -149,6 +155,19 @@ enum Command {
     },
 }
 
+/// The experiments folder a command reads: `given` (bad input if it is not a folder), else
+/// the one [`crate::locate::experiments_dir`] finds, if any.
+fn experiments_dir(given: Option<PathBuf>) -> Result<Option<PathBuf>> {
+    match given {
+        Some(dir) if dir.is_dir() => Ok(Some(dir)),
+        Some(dir) => Err(Error::Input(InputError::Io {
+            file: dir,
+            source: std::io::Error::new(std::io::ErrorKind::NotFound, "not a folder (the folder of experiment files)"),
+        })),
+        None => Ok(crate::locate::experiments_dir()),
+    }
+}
+
 /// Parses the arguments, runs the command, prints errors; returns the exit code.
 pub fn main() -> i32 {
     let cli = match Cli::try_parse() {
@@ -187,7 +206,9 @@ fn dispatch(cmd: Command) -> Result<()> {
         }
         Command::Run { experiment, out, dump_instances, force, shard, no_external, jobs, full } => {
             let size = if full { crate::experiment::Size::Full } else { crate::experiment::Size::Reproduce };
-            let exp = Experiment::load_sized(&experiment, size)?;
+            let exp = Experiment::load_sized(&crate::locate::experiment_file(&experiment, None)?, size)?;
+            let out = crate::locate::results_dir(out);
+            let replaced = out.join(&exp.name).join("manifest.json").exists();
             crate::experiment::refuse_external(&exp, no_external || sim::external::disabled_by_env())?;
             let opts = ExecuteOptions { out, dump_instances, progress: std::io::stderr().is_terminal(), force, shard, jobs };
             let summaries = match execute(&exp, &opts)? {
@@ -199,9 +220,9 @@ fn dispatch(cmd: Command) -> Result<()> {
             let mut text = String::new();
             for s in &summaries {
                 text += &format!(
-                    "{}: reached={} t_final={:.2}s avg_trajectory_cost={:.4} median_step={:.1}µs min_obstacle={:.3} min_inter_uav={:.3}\n",
+                    "{}: outcome={} t_final={:.2}s avg_trajectory_cost={:.4} median_step={:.1}µs min_obstacle={:.3} min_inter_uav={:.3}\n",
                     s.planner,
-                    s.reached,
+                    s.outcome.as_str(),
                     s.t_final_s,
                     s.avg_trajectory_cost,
                     s.median_step_time_s * 1e6,
@@ -209,7 +230,7 @@ fn dispatch(cmd: Command) -> Result<()> {
                     s.min_inter_uav_distance
                 );
             }
-            text += &format!("wrote {}", opts.out.join(&exp.name).display());
+            text += &crate::locate::wrote_results(&opts.out.join(&exp.name), replaced);
             println(&text)?;
             let failed: Vec<_> = summaries.iter().filter(|s| !s.failure.is_empty()).collect();
             for s in &failed {
@@ -229,14 +250,12 @@ fn dispatch(cmd: Command) -> Result<()> {
             for p in sim::registry::PLANNERS {
                 text += &format!("  {:<14} {}\n", p.name, p.summary);
             }
+            let Some(experiments) = experiments_dir(experiments)? else {
+                text += "experiments: no experiments/ folder here or in the source tree (--experiments DIR names one)\n";
+                return crate::stdout::print(&text);
+            };
             text += &format!("experiments in {}:\n", experiments.display());
-            let mut files: Vec<_> = std::fs::read_dir(&experiments)
-                .map_err(Error::io(format!("reading {}", experiments.display())))?
-                .filter_map(|e| e.ok().map(|e| e.path()))
-                .filter(|p| p.extension().is_some_and(|x| x == "toml"))
-                .collect();
-            files.sort();
-            for f in files {
+            for f in crate::locate::toml_files(&experiments) {
                 match Experiment::load(&f) {
                     Ok(e) => text += &format!("  {:<24} {}\n", e.name, e.description),
                     Err(err) => text += &format!("  {:<24} (invalid: {err})\n", f.display()),
@@ -246,7 +265,26 @@ fn dispatch(cmd: Command) -> Result<()> {
         }
         Command::Solvers { cmd } => crate::solvers::command::dispatch(cmd),
         Command::Report { experiments, results } => {
-            crate::report::write_report(&experiments, &results)?;
+            let experiments = experiments_dir(experiments)?.ok_or_else(|| {
+                Error::Input(InputError::Io {
+                    file: "experiments".into(),
+                    source: std::io::Error::new(
+                        std::io::ErrorKind::NotFound,
+                        "no experiments/ folder here or in the source tree (--experiments DIR names one)",
+                    ),
+                })
+            })?;
+            let results = crate::locate::results_dir(results);
+            if !results.is_dir() {
+                return Err(Error::Input(InputError::Io {
+                    file: results,
+                    source: std::io::Error::new(std::io::ErrorKind::NotFound, "not a folder (the results folder `run --out` writes)"),
+                }));
+            }
+            let written = crate::report::write_report(&experiments, &results)?;
+            for (name, why) in &written.kept {
+                eprintln(&format!("swarmbench report: kept the section `{name}` of the previous REPORT.md: {why}"));
+            }
             println(&format!("wrote {}", results.join("REPORT.md").display()))
         }
         Command::Gen {

@@ -50,8 +50,23 @@ pub struct TableComparison {
     pub differences: Vec<String>,
 }
 
-/// Compares [`TABLES`] of folders `a` and `b`.
+/// Compares [`TABLES`] of folders `a` and `b`. A folder without them is bad input: they are
+/// what `run` writes, and they are not committed.
 pub fn compare_folders(a: &Path, b: &Path) -> Result<Vec<TableComparison>> {
+    for dir in [a, b] {
+        if let Some(t) = TABLES.iter().find(|t| !dir.join(t).is_file()) {
+            return Err(Error::Input(planners::InputError::Io {
+                file: dir.join(t),
+                source: std::io::Error::new(
+                    std::io::ErrorKind::NotFound,
+                    format!(
+                        "no such file: `compare` reads the Parquet tables ({}) a `swarmbench run` writes; they are not committed, so run the experiment into that folder first",
+                        TABLES.join(", ")
+                    ),
+                ),
+            }));
+        }
+    }
     TABLES
         .iter()
         .map(|t| {

@@ -233,7 +233,17 @@ impl Experiment {
     /// where the file names them.
     pub fn load_sized(file: &Path, size: Size) -> Result<Self, InputError> {
         let text = read_file(file)?;
-        let mut raw: ExperimentFile = from_toml(file, &text)?;
+        let mut raw: ExperimentFile = from_toml(file, &text).map_err(|e| match toml::from_str::<toml::Table>(&text) {
+            Ok(t) if crate::locate::looks_like_scenario(&t) => InputError::Syntax {
+                file: file.to_path_buf(),
+                format: "experiment file",
+                reason: "this is a scenario file (it has scenario sections such as [bounds] and no [[planner]]); \
+                         `run` takes an experiment file, which names its scenario in `scenario = \"…\"` and lists the \
+                         planners to fly, e.g. experiments/paper_3uav.toml"
+                    .into(),
+            },
+            _ => e,
+        })?;
         if size == Size::Full
             && let Some(family) = raw.family.as_mut()
             && let Some(full) = family.get(crate::families::FULL_INSTANCES).cloned()
@@ -247,8 +257,7 @@ impl Experiment {
         if raw.planners.is_empty() {
             return Err(bad("planner".into(), "expected at least one [[planner]]".into()));
         }
-        let scenario_file = file.parent().unwrap_or(Path::new(".")).join(&raw.scenario);
-        let scenario_text = read_file(&scenario_file)?;
+        let (scenario_file, scenario_text) = crate::locate::read_scenario(file, "scenario", &raw.scenario)?;
         let scenario = Scenario::from_toml_str(&scenario_file, &scenario_text)?;
         let scenario_table: toml::Table = toml::from_str(&scenario_text).map_err(|e| InputError::Syntax {
             file: scenario_file.clone(),
@@ -290,8 +299,7 @@ impl Experiment {
                 for (vi, v) in sw.values.iter().enumerate() {
                     let rel =
                         v.as_str().ok_or_else(|| bad(format!("sweep.values[{vi}]"), format!("expected a scenario file name, got {v}")))?;
-                    let f = file.parent().unwrap_or(Path::new(".")).join(rel);
-                    let text = read_file(&f)?;
+                    let (f, text) = crate::locate::read_scenario(file, &format!("sweep.values[{vi}]"), Path::new(rel))?;
                     swept_files.push(Scenario::from_toml_str(&f, &text)?);
                     scenario_hash_input.push_str(&sha256_hex(text.as_bytes()));
                 }
@@ -554,6 +562,40 @@ mod tests {
         assert!(m.contains("sweep.values[1]") && m.contains("family.uavs"), "{m}");
         let m = err("", "[sweep]\nparameter = \"family.uavs\"\nvalues = [4]");
         assert!(m.contains("sweep.parameter") && m.contains("no [family]"), "{m}");
+    }
+
+    #[test]
+    fn a_missing_scenario_names_the_field_the_folder_and_the_scenarios_there() {
+        let d = tempfile::tempdir().unwrap();
+        std::fs::create_dir(d.path().join("scenarios")).unwrap();
+        write(&d.path().join("scenarios"), "s.toml", SCEN);
+        let e = write(d.path(), "e.toml", "name = \"m\"\nscenario = \"scenarios/nope.toml\"\n[[planner]]\nkind = \"dnmpc\"\n");
+        let err = Experiment::load(&e).unwrap_err().to_string();
+        for part in [
+            "e.toml",
+            "field `scenario`",
+            "`scenarios/nope.toml`",
+            &d.path().display().to_string(),
+            "scenario files there: scenarios/s.toml",
+        ] {
+            assert!(err.contains(part), "`{part}` not in: {err}");
+        }
+        // A swept scenario file too, naming its value.
+        let e = write(d.path(), "e2.toml", "name = \"m\"\nscenario = \"scenarios/s.toml\"\n[sweep]\nparameter = \"scenario\"\nvalues = [\"scenarios/s.toml\", \"s2.toml\"]\n[[planner]]\nkind = \"dnmpc\"\n");
+        let err = Experiment::load(&e).unwrap_err().to_string();
+        assert!(err.contains("field `sweep.values[1]`") && err.contains("scenarios/s.toml"), "{err}");
+    }
+
+    #[test]
+    fn a_scenario_passed_as_an_experiment_is_named_as_such() {
+        let d = tempfile::tempdir().unwrap();
+        let s = write(d.path(), "s.toml", SCEN);
+        let err = Experiment::load(&s).unwrap_err().to_string();
+        assert!(err.contains("s.toml") && err.contains("this is a scenario file") && err.contains("scenario = "), "{err}");
+        // Any other unknown field keeps its own message.
+        let e = write(d.path(), "e.toml", "name = \"m\"\nscenario = \"s.toml\"\ncolour = 1\n[[planner]]\nkind = \"dnmpc\"\n");
+        let err = Experiment::load(&e).unwrap_err().to_string();
+        assert!(err.contains("colour") && !err.contains("scenario file"), "{err}");
     }
 
     #[test]

@@ -18,6 +18,7 @@ pub mod families;
 pub mod family_figures;
 pub mod fault;
 pub mod figures;
+pub mod locate;
 pub mod lock;
 pub mod manifest;
 pub mod output;

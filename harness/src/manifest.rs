@@ -181,16 +181,30 @@ pub fn list_files(dir: &std::path::Path) -> std::io::Result<Vec<FileEntry>> {
 /// Reads `dir/manifest.json` and checks that every file it lists is there with its size and
 /// hash. Returns the manifest; the error says what is missing or differs.
 pub fn verify(dir: &std::path::Path) -> Result<serde_json::Value, String> {
+    verify_allowing_absent(dir, |_| false).map(|(m, _)| m)
+}
+
+/// [`verify`], except that listed files for which `may_be_absent(path)` holds may be missing
+/// (a file that is there must still match). Returns the manifest and the files found absent.
+pub fn verify_allowing_absent(
+    dir: &std::path::Path,
+    may_be_absent: impl Fn(&str) -> bool,
+) -> Result<(serde_json::Value, Vec<String>), String> {
     let path = dir.join("manifest.json");
     let text = std::fs::read_to_string(&path).map_err(|e| format!("{}: {e}", path.display()))?;
     let m: serde_json::Value = serde_json::from_str(&text).map_err(|e| format!("{}: not a manifest: {e}", path.display()))?;
     let files: Vec<FileEntry> = serde_json::from_value(m.get("files").cloned().unwrap_or(serde_json::Value::Null))
         .map_err(|_| format!("{}: no file list (written by an older swarmbench, or incomplete)", path.display()))?;
+    let mut absent = Vec::new();
     for f in &files {
         if f.path.split('/').any(|c| c.is_empty() || c == "." || c == "..") {
             return Err(format!("{}: unsafe path `{}` in the file list", path.display(), f.path));
         }
         let p = dir.join(&f.path);
+        if may_be_absent(&f.path) && !p.exists() {
+            absent.push(f.path.clone());
+            continue;
+        }
         match sha256_file(&p) {
             Err(e) => return Err(format!("{}: {e}", p.display())),
             Ok((bytes, sha)) if bytes != f.bytes || sha != f.sha256 => {
@@ -199,5 +213,5 @@ pub fn verify(dir: &std::path::Path) -> Result<serde_json::Value, String> {
             Ok(_) => {}
         }
     }
-    Ok(m)
+    Ok((m, absent))
 }

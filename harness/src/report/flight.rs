@@ -21,6 +21,15 @@ pub fn verdict(name: &str, t: &SummaryTable, dir: &Path) -> Option<Verdict> {
     }
 }
 
+/// The Parquet tables a section of these experiments reads beside summary.csv (the report
+/// keeps the previous text of a section whose table is absent).
+pub fn tables_read(name: &str) -> &'static [&'static str] {
+    match name {
+        "flight_sim" => &["steps.parquet"],
+        _ => &[],
+    }
+}
+
 /// (planner, UAV 1-based, mean, max) of the per-step compute time in ms, from steps.parquet.
 fn per_uav_times(dir: &Path) -> Result<Vec<(String, i64, f64, f64)>> {
     let path = dir.join("steps.parquet");

@@ -2,6 +2,11 @@
 //! experiment its figures, its table, the paper's corresponding figure or numbers, and whether
 //! the paper's claim holds here, computed from the data ([`claims`]). Experiments that compare
 //! with a paper table also get it beside their results (`table2.md`, `comparison.md`).
+//!
+//! The Parquet tables of a results folder are not committed (`.gitignore`): a fresh clone has
+//! the CSVs, figures and manifests only. Verdicts are computed from those. A section that reads
+//! a Parquet table ([`flight::tables_read`]) and finds it absent keeps its text from the
+//! previous REPORT.md, marked as kept, rather than lose its verdict.
 
 pub mod claims;
 pub mod data;
@@ -30,6 +35,48 @@ const ORDER: &[&str] = &[
     "packet_loss",
 ];
 
+/// Whether a file a manifest lists may be absent without making the folder partial: the
+/// Parquet tables, which are not committed (the CSVs beside them are).
+fn uncommitted(path: &str) -> bool {
+    path.ends_with(".parquet")
+}
+
+/// The first line of a section kept from the previous REPORT.md (after its heading).
+const KEPT: &str = "*Kept from the previous REPORT.md:";
+
+/// The sections of a REPORT.md text by experiment name, each from its `## ` heading up to the
+/// next.
+fn sections(report: &str) -> std::collections::BTreeMap<String, String> {
+    let starts: Vec<usize> = report.match_indices("\n## ").map(|(k, _)| k + 1).collect();
+    starts
+        .iter()
+        .enumerate()
+        .filter_map(|(k, &a)| {
+            let text = &report[a..starts.get(k + 1).copied().unwrap_or(report.len())];
+            let name = text.lines().next()?.strip_prefix("## ")?.trim();
+            Some((name.to_string(), text.to_string()))
+        })
+        .collect()
+}
+
+/// A previous section, its old kept-note replaced by one saying why it is kept.
+fn kept_section(previous: &str, why: &str) -> String {
+    let (heading, body) = previous.split_once('\n').unwrap_or((previous, ""));
+    let mut body = body.trim_start_matches('\n');
+    if body.starts_with(KEPT) {
+        body = body.split_once("\n\n").map_or("", |(_, b)| b);
+    }
+    format!("{heading}\n\n{KEPT} {why}.*\n\n{body}")
+}
+
+/// What [`write_report`] wrote.
+pub struct Written {
+    /// The REPORT.md text.
+    pub text: String,
+    /// (experiment, why) of every section kept from the previous REPORT.md.
+    pub kept: Vec<(String, String)>,
+}
+
 /// What a results folder holds.
 enum Completeness {
     Missing,
@@ -44,7 +91,7 @@ fn completeness(dir: &Path, expected_runs: Option<usize>) -> Completeness {
     if !dir.join("summary.csv").exists() && !dir.join("manifest.json").exists() {
         return Completeness::Missing;
     }
-    if let Err(e) = crate::manifest::verify(dir) {
+    if let Err(e) = crate::manifest::verify_allowing_absent(dir, uncommitted) {
         return Completeness::Partial(format!("the folder does not match its manifest ({e})"));
     }
     let t = match SummaryTable::read(&dir.join("summary.csv")) {
@@ -70,8 +117,11 @@ fn results_size(dir: &Path) -> crate::experiment::Size {
     }
 }
 
-/// Writes `results/REPORT.md` (and the per-experiment comparison files); returns its text.
-pub fn write_report(experiments_dir: &Path, results_dir: &Path) -> Result<String> {
+/// Writes `results/REPORT.md` (and the per-experiment comparison files); returns its text and
+/// the sections kept from the previous one.
+pub fn write_report(experiments_dir: &Path, results_dir: &Path) -> Result<Written> {
+    let previous = sections(&std::fs::read_to_string(results_dir.join("REPORT.md")).unwrap_or_default());
+    let mut kept = Vec::new();
     let mut exps: Vec<Experiment> = std::fs::read_dir(experiments_dir)
         .map_err(Error::io(format!("reading {}", experiments_dir.display())))?
         .filter_map(|e| e.ok().map(|e| e.path()))
@@ -122,6 +172,24 @@ pub fn write_report(experiments_dir: &Path, results_dir: &Path) -> Result<String
                 continue;
             }
         };
+        let absent: Vec<&str> = flight::tables_read(&e.name).iter().copied().filter(|f| !dir.join(f).is_file()).collect();
+        if !absent.is_empty() {
+            let why = format!(
+                "this section reads {} of `{}`, which this results folder lacks (Parquet tables are not committed); \
+                 `swarmbench run {}` writes it",
+                absent.join(", "),
+                e.name,
+                e.file.display()
+            );
+            match previous.get(&e.name) {
+                Some(text) => {
+                    out += &kept_section(text, &why);
+                    kept.push((e.name.clone(), why));
+                }
+                None => out += &format!("## {}\n\n{}\n\n*No verdict: {why}.*\n\n", e.name, e.description),
+            }
+            continue;
+        }
         let sweep_column = e.sweep.as_ref().map(|s| s.column().to_string());
         let v = family::verdict(&e.name, &t, &dir, sweep_column.as_deref())
             .or_else(|| flight::verdict(&e.name, &t, &dir))
@@ -166,5 +234,22 @@ pub fn write_report(experiments_dir: &Path, results_dir: &Path) -> Result<String
         summary_lines.push(format!("- **{}**: {}", e.name, v.claims.first().map(|c| c.text.clone()).unwrap_or_default()));
     }
     write_atomic(&results_dir.join("REPORT.md"), out.as_bytes())?;
-    Ok(out)
+    Ok(Written { text: out, kept })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_kept_section_says_why_once_however_often_it_is_kept() {
+        let report = "# r\n\nintro\n\n## a\n\nA.\n\n- claim a\n\n## b\n\nB.\n\n- claim b\n\n";
+        let s = sections(report);
+        assert_eq!(s.keys().collect::<Vec<_>>(), ["a", "b"]);
+        assert_eq!(s["a"], "## a\n\nA.\n\n- claim a\n\n");
+        let once = kept_section(&s["a"], "why 1");
+        assert_eq!(once, format!("## a\n\n{KEPT} why 1.*\n\nA.\n\n- claim a\n\n"));
+        let twice = kept_section(&once, "why 2");
+        assert_eq!(twice, format!("## a\n\n{KEPT} why 2.*\n\nA.\n\n- claim a\n\n"));
+    }
 }
