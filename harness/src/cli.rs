@@ -2,9 +2,9 @@
 
 use crate::error::{Error, Result};
 use crate::execute::{execute, ExecuteOptions, Outcome};
+use crate::experiment::scenario_gen::{generate, FormationKind, GenSpec};
 use crate::experiment::Experiment;
-use crate::scenario_gen::{generate, FormationKind, GenSpec};
-use crate::stdout::{eprintln, println};
+use crate::platform::stdout::{eprintln, println};
 use clap::builder::RangedU64ValueParser;
 use clap::{Parser, Subcommand};
 use planners::nlp::{objective::Workspace, solve_instance, Instance};
@@ -58,7 +58,7 @@ enum Command {
         force: bool,
         /// Run only the I-th of N disjoint slices of the runs (0 <= I < N), into OUT/<name>/shard-I-of-N/.
         #[arg(long, value_name = "I/N")]
-        shard: Option<crate::shard::Shard>,
+        shard: Option<crate::results::shard::Shard>,
         /// Refuse experiments with external planners (programs run with your rights); also
         /// when the environment has SWARMBENCH_NO_EXTERNAL=1.
         #[arg(long)]
@@ -156,7 +156,7 @@ enum Command {
 }
 
 /// The experiments folder a command reads: `given` (bad input if it is not a folder), else
-/// the one [`crate::locate::experiments_dir`] finds, if any.
+/// the one [`crate::experiment::locate::experiments_dir`] finds, if any.
 fn experiments_dir(given: Option<PathBuf>) -> Result<Option<PathBuf>> {
     match given {
         Some(dir) if dir.is_dir() => Ok(Some(dir)),
@@ -164,7 +164,7 @@ fn experiments_dir(given: Option<PathBuf>) -> Result<Option<PathBuf>> {
             file: dir,
             source: std::io::Error::new(std::io::ErrorKind::NotFound, "not a folder (the folder of experiment files)"),
         })),
-        None => Ok(crate::locate::experiments_dir()),
+        None => Ok(crate::experiment::locate::experiments_dir()),
     }
 }
 
@@ -187,8 +187,8 @@ pub fn main() -> i32 {
             e.exit_code()
         }
     };
-    if crate::fault::armed() {
-        eprintln(&format!("swarmbench: fault injection: {} file operations", crate::fault::count()));
+    if crate::platform::fault::armed() {
+        eprintln(&format!("swarmbench: fault injection: {} file operations", crate::platform::fault::count()));
     }
     code
 }
@@ -196,18 +196,18 @@ pub fn main() -> i32 {
 fn dispatch(cmd: Command) -> Result<()> {
     match cmd {
         Command::Merge { dirs, out } => {
-            crate::paths::check_out_dir("--out", &out)?;
-            let n = crate::shard::merge(&dirs, &out)?;
+            crate::results::paths::check_out_dir("--out", &out)?;
+            let n = crate::results::merge::merge(&dirs, &out)?;
             println(&format!("merged {n} runs into {}", out.display()))
         }
         Command::Compare { a, b } => {
-            let tables = crate::compare_rows::compare_folders(&a, &b)?;
-            println(&crate::compare_rows::verdict(&a, &b, &tables)?)
+            let tables = crate::results::compare_rows::compare_folders(&a, &b)?;
+            println(&crate::results::compare_rows::verdict(&a, &b, &tables)?)
         }
         Command::Run { experiment, out, dump_instances, force, shard, no_external, jobs, full } => {
             let size = if full { crate::experiment::Size::Full } else { crate::experiment::Size::Reproduce };
-            let exp = Experiment::load_sized(&crate::locate::experiment_file(&experiment, None)?, size)?;
-            let out = crate::locate::results_dir(out);
+            let exp = Experiment::load_sized(&crate::experiment::locate::experiment_file(&experiment, None)?, size)?;
+            let out = crate::experiment::locate::results_dir(out);
             let replaced = out.join(&exp.name).join("manifest.json").exists();
             crate::experiment::refuse_external(&exp, no_external || sim::external::disabled_by_env())?;
             let opts = ExecuteOptions { out, dump_instances, progress: std::io::stderr().is_terminal(), force, shard, jobs };
@@ -230,7 +230,7 @@ fn dispatch(cmd: Command) -> Result<()> {
                     s.min_inter_uav_distance
                 );
             }
-            text += &crate::locate::wrote_results(&opts.out.join(&exp.name), replaced);
+            text += &crate::experiment::locate::wrote_results(&opts.out.join(&exp.name), replaced);
             println(&text)?;
             let failed: Vec<_> = summaries.iter().filter(|s| !s.failure.is_empty()).collect();
             for s in &failed {
@@ -255,13 +255,13 @@ fn dispatch(cmd: Command) -> Result<()> {
                 return crate::stdout::print(&text);
             };
             text += &format!("experiments in {}:\n", experiments.display());
-            for f in crate::locate::toml_files(&experiments) {
+            for f in crate::experiment::locate::toml_files(&experiments) {
                 match Experiment::load(&f) {
                     Ok(e) => text += &format!("  {:<24} {}\n", e.name, e.description),
                     Err(err) => text += &format!("  {:<24} (invalid: {err})\n", f.display()),
                 }
             }
-            crate::stdout::print(&text)
+            crate::platform::stdout::print(&text)
         }
         Command::Solvers { cmd } => crate::solvers::command::dispatch(cmd),
         Command::Report { experiments, results } => {
@@ -274,14 +274,14 @@ fn dispatch(cmd: Command) -> Result<()> {
                     ),
                 })
             })?;
-            let results = crate::locate::results_dir(results);
+            let results = crate::experiment::locate::results_dir(results);
             if !results.is_dir() {
                 return Err(Error::Input(InputError::Io {
                     file: results,
                     source: std::io::Error::new(std::io::ErrorKind::NotFound, "not a folder (the results folder `run --out` writes)"),
                 }));
             }
-            let written = crate::report::write_report(&experiments, &results)?;
+            let written = crate::render::report::write_report(&experiments, &results)?;
             for (name, why) in &written.kept {
                 eprintln(&format!("swarmbench report: kept the section `{name}` of the previous REPORT.md: {why}"));
             }
@@ -304,11 +304,11 @@ fn dispatch(cmd: Command) -> Result<()> {
             out,
         } => {
             if let Some(path) = &out {
-                crate::paths::check_out_file("--out", path)?;
+                crate::results::paths::check_out_file("--out", path)?;
             }
             let uavs = uavs.unwrap_or(0);
             let text = match &family {
-                Some(kind) => crate::scenario_gen::generate_family(kind, &params, seed, instance, base.as_deref())?,
+                Some(kind) => crate::experiment::families::generate::generate_family(kind, &params, seed, instance, base.as_deref())?,
                 None => generate(&GenSpec {
                     uavs,
                     formation,
@@ -321,15 +321,15 @@ fn dispatch(cmd: Command) -> Result<()> {
                     time_cap_s: time_cap,
                 })?,
             };
-            if all_to_all && uavs > crate::scenario_gen::ALL_TO_ALL_MAX_UAVS {
+            if all_to_all && uavs > crate::experiment::scenario_gen::ALL_TO_ALL_MAX_UAVS {
                 eprintln(&format!(
                     "swarmbench gen: warning: {uavs} UAVs all-to-all: every step costs O(n²) = {:.1e} pair terms",
                     (uavs as f64).powi(2)
                 ));
             }
             match out {
-                Some(path) => crate::output::write_atomic(&path, text.as_bytes()),
-                None => crate::stdout::print(&text),
+                Some(path) => crate::results::output::write_atomic(&path, text.as_bytes()),
+                None => crate::platform::stdout::print(&text),
             }
         }
         Command::Solve { instance } => {

@@ -1,0 +1,255 @@
+//! `swarmbench report`: regenerates results/REPORT.md from the results folders — for each
+//! experiment its figures, its table, the paper's corresponding figure or numbers, and whether
+//! the paper's claim holds here, computed from the data ([`claims`]). Experiments that compare
+//! with a paper table also get it beside their results (`table2.md`, `comparison.md`).
+//!
+//! The Parquet tables of a results folder are not committed (`.gitignore`): a fresh clone has
+//! the CSVs, figures and manifests only. Verdicts are computed from those. A section that reads
+//! a Parquet table ([`flight::tables_read`]) and finds it absent keeps its text from the
+//! previous REPORT.md, marked as kept, rather than lose its verdict.
+
+pub mod claims;
+pub mod data;
+pub mod family;
+pub mod flight;
+
+use crate::error::{Error, Result};
+use crate::experiment::Experiment;
+use crate::results::output::write_atomic;
+use data::SummaryTable;
+use std::path::Path;
+
+/// The order of the paper's sections; other experiments follow alphabetically.
+const ORDER: &[&str] = &[
+    "paper_3uav",
+    "sweep_m",
+    "sweep_beta2",
+    "disturbance",
+    "moving_obstacle",
+    "hybrid_astar_planar",
+    "comm_delay",
+    "five_uav_line",
+    "table2",
+    "flight_sim",
+    "model_mismatch",
+    "packet_loss",
+];
+
+/// Whether a file a manifest lists may be absent without making the folder partial: the
+/// Parquet tables, which are not committed (the CSVs beside them are).
+fn uncommitted(path: &str) -> bool {
+    path.ends_with(".parquet")
+}
+
+/// The first line of a section kept from the previous REPORT.md (after its heading).
+const KEPT: &str = "*Kept from the previous REPORT.md:";
+
+/// The sections of a REPORT.md text by experiment name, each from its `## ` heading up to the
+/// next.
+fn sections(report: &str) -> std::collections::BTreeMap<String, String> {
+    let starts: Vec<usize> = report.match_indices("\n## ").map(|(k, _)| k + 1).collect();
+    starts
+        .iter()
+        .enumerate()
+        .filter_map(|(k, &a)| {
+            let text = &report[a..starts.get(k + 1).copied().unwrap_or(report.len())];
+            let name = text.lines().next()?.strip_prefix("## ")?.trim();
+            Some((name.to_string(), text.to_string()))
+        })
+        .collect()
+}
+
+/// A previous section, its old kept-note replaced by one saying why it is kept.
+fn kept_section(previous: &str, why: &str) -> String {
+    let (heading, body) = previous.split_once('\n').unwrap_or((previous, ""));
+    let mut body = body.trim_start_matches('\n');
+    if body.starts_with(KEPT) {
+        body = body.split_once("\n\n").map_or("", |(_, b)| b);
+    }
+    format!("{heading}\n\n{KEPT} {why}.*\n\n{body}")
+}
+
+/// What [`write_report`] wrote.
+pub struct Written {
+    /// The REPORT.md text.
+    pub text: String,
+    /// (experiment, why) of every section kept from the previous REPORT.md.
+    pub kept: Vec<(String, String)>,
+}
+
+/// What a results folder holds.
+enum Completeness {
+    Missing,
+    /// Why the folder cannot be trusted.
+    Partial(String),
+    Complete(SummaryTable),
+}
+
+/// Whether `dir` holds complete results: a manifest whose file list verifies, and (when the
+/// experiment is known) one summary row per run of the experiment.
+fn completeness(dir: &Path, expected_runs: Option<usize>) -> Completeness {
+    if !dir.join("summary.csv").exists() && !dir.join("manifest.json").exists() {
+        return Completeness::Missing;
+    }
+    if let Err(e) = crate::results::manifest::verify_allowing_absent(dir, uncommitted) {
+        return Completeness::Partial(format!("the folder does not match its manifest ({e})"));
+    }
+    let t = match SummaryTable::read(&dir.join("summary.csv")) {
+        Ok(t) => t,
+        Err(e) => return Completeness::Partial(e.to_string()),
+    };
+    match expected_runs {
+        Some(n) if t.height() != n => Completeness::Partial(format!("{} of the experiment's {n} runs", t.height())),
+        _ => Completeness::Complete(t),
+    }
+}
+
+/// The `size` a results folder's manifest records (`reproduce` where it records none).
+fn results_size(dir: &Path) -> crate::experiment::Size {
+    let full = std::fs::read_to_string(dir.join("manifest.json"))
+        .ok()
+        .and_then(|t| serde_json::from_str::<serde_json::Value>(&t).ok())
+        .is_some_and(|m| m.get("size").and_then(|s| s.as_str()) == Some("full"));
+    if full {
+        crate::experiment::Size::Full
+    } else {
+        crate::experiment::Size::Reproduce
+    }
+}
+
+/// Writes `results/REPORT.md` (and the per-experiment comparison files); returns its text and
+/// the sections kept from the previous one.
+pub fn write_report(experiments_dir: &Path, results_dir: &Path) -> Result<Written> {
+    let previous = sections(&std::fs::read_to_string(results_dir.join("REPORT.md")).unwrap_or_default());
+    let mut kept = Vec::new();
+    let mut exps: Vec<Experiment> = std::fs::read_dir(experiments_dir)
+        .map_err(Error::io(format!("reading {}", experiments_dir.display())))?
+        .filter_map(|e| e.ok().map(|e| e.path()))
+        .filter(|p| p.extension().is_some_and(|x| x == "toml"))
+        .map(|p| {
+            // The set the results were flown at (`--full` or not) decides how many runs make them complete.
+            let e = Experiment::load(&p)?;
+            match results_size(&results_dir.join(&e.name)) {
+                crate::experiment::Size::Full => Experiment::load_sized(&p, crate::experiment::Size::Full),
+                crate::experiment::Size::Reproduce => Ok(e),
+            }
+            .map_err(Error::from)
+        })
+        .collect::<Result<_>>()?;
+    let rank = |n: &str| ORDER.iter().position(|o| *o == n).unwrap_or(ORDER.len());
+    exps.sort_by(|a, b| (rank(&a.name), &a.name).cmp(&(rank(&b.name), &b.name)));
+    // Only complete results count, for an experiment's own section and for every claim that
+    // reads another experiment's table: a folder whose manifest does not verify, or that
+    // holds fewer runs than its experiment has, is reported as partial and gets no verdict.
+    let expected: std::collections::BTreeMap<String, usize> = exps.iter().map(|e| (e.name.clone(), e.runs.len())).collect();
+    let status = |name: &str| completeness(&results_dir.join(name), expected.get(name).copied());
+    let read = |name: &str| match status(name) {
+        Completeness::Complete(t) => Some(t),
+        _ => None,
+    };
+    let mut out = String::from(
+        "# swarmbench report\n\nGenerated by `swarmbench report` from the folders in `results/` (each has its `manifest.json`: \
+         code revision, machine, date). Every verdict below is computed from the data. Paper: Cui, Zeng & Li, Drones 2026, 10, 647; \
+         readings of its formulas and scenario per `../shared/paper/ERRATA.md`.\n\n",
+    );
+    let mut summary_lines = Vec::new();
+    for e in &exps {
+        let dir = results_dir.join(&e.name);
+        let t = match status(&e.name) {
+            Completeness::Complete(t) => t,
+            Completeness::Missing => {
+                out += &format!("## {}\n\n{}\n\n*No results yet: run `swarmbench run {}`.*\n\n", e.name, e.description, e.file.display());
+                continue;
+            }
+            Completeness::Partial(why) => {
+                out += &format!(
+                    "## {}\n\n{}\n\n**Partial results, no verdict:** {why}. Rerun `swarmbench run {}`.\n\n",
+                    e.name,
+                    e.description,
+                    e.file.display()
+                );
+                summary_lines.push(format!("- **{}**: partial results ({why})", e.name));
+                continue;
+            }
+        };
+        let absent: Vec<&str> = flight::tables_read(&e.name).iter().copied().filter(|f| !dir.join(f).is_file()).collect();
+        if !absent.is_empty() {
+            let why = format!(
+                "this section reads {} of `{}`, which this results folder lacks (Parquet tables are not committed); \
+                 `swarmbench run {}` writes it",
+                absent.join(", "),
+                e.name,
+                e.file.display()
+            );
+            match previous.get(&e.name) {
+                Some(text) => {
+                    out += &kept_section(text, &why);
+                    kept.push((e.name.clone(), why));
+                }
+                None => out += &format!("## {}\n\n{}\n\n*No verdict: {why}.*\n\n", e.name, e.description),
+            }
+            continue;
+        }
+        let sweep_column = e.sweep.as_ref().map(|s| s.column().to_string());
+        let v = family::verdict(&e.name, &t, &dir, sweep_column.as_deref())
+            .or_else(|| flight::verdict(&e.name, &t, &dir))
+            .unwrap_or_else(|| claims::verdict(&e.name, &t, &read));
+        out += &format!("## {}\n\n{}\n\n**Paper.** {}\n\n", e.name, e.description, v.paper);
+        let mut figures: Vec<String> = std::fs::read_dir(&dir)
+            .map(|rd| {
+                rd.filter_map(|f| f.ok()).map(|f| f.file_name().to_string_lossy().into_owned()).filter(|f| f.ends_with(".png")).collect()
+            })
+            .unwrap_or_default();
+        figures.sort();
+        for f in &figures {
+            out += &format!("![{f}]({}/{f})\n", e.name);
+        }
+        if !figures.is_empty() {
+            out += "\n";
+        }
+        if !v.comparison.is_empty() {
+            out += &format!("{}\n", v.comparison);
+            let file = if e.name == "table2" { "table2.md" } else { "comparison.md" };
+            write_atomic(
+                &dir.join(file),
+                format!(
+                    "# {} beside the paper\n\n{}\n\n{}\n\n{}\n",
+                    e.name,
+                    v.paper,
+                    v.comparison,
+                    v.claims.iter().map(|c| format!("- {c}")).collect::<Vec<_>>().join("\n")
+                )
+                .as_bytes(),
+            )?;
+        }
+        if let Ok(md) = std::fs::read_to_string(dir.join("summary.md"))
+            && let Some(table) = md.find("| planner")
+        {
+            out += &format!("<details><summary>summary table</summary>\n\n{}\n</details>\n\n", &md[table..]);
+        }
+        for c in &v.claims {
+            out += &format!("- {c}\n");
+        }
+        out += "\n";
+        summary_lines.push(format!("- **{}**: {}", e.name, v.claims.first().map(|c| c.text.clone()).unwrap_or_default()));
+    }
+    write_atomic(&results_dir.join("REPORT.md"), out.as_bytes())?;
+    Ok(Written { text: out, kept })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_kept_section_says_why_once_however_often_it_is_kept() {
+        let report = "# r\n\nintro\n\n## a\n\nA.\n\n- claim a\n\n## b\n\nB.\n\n- claim b\n\n";
+        let s = sections(report);
+        assert_eq!(s.keys().collect::<Vec<_>>(), ["a", "b"]);
+        assert_eq!(s["a"], "## a\n\nA.\n\n- claim a\n\n");
+        let once = kept_section(&s["a"], "why 1");
+        assert_eq!(once, format!("## a\n\n{KEPT} why 1.*\n\nA.\n\n- claim a\n\n"));
+        let twice = kept_section(&once, "why 2");
+        assert_eq!(twice, format!("## a\n\n{KEPT} why 2.*\n\nA.\n\n- claim a\n\n"));
+    }
+}
