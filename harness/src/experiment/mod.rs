@@ -37,6 +37,7 @@
 //! ```
 
 pub mod families;
+pub mod locate;
 pub mod memory_estimate;
 pub mod runs;
 pub mod scenario_gen;
@@ -139,8 +140,7 @@ struct ScenarioSource {
 
 impl ScenarioSource {
     fn read(experiment_file: &Path, rel: &Path) -> Result<Self, InputError> {
-        let file = experiment_file.parent().unwrap_or(Path::new(".")).join(rel);
-        let text = read_file(&file)?;
+        let (file, text) = locate::read_scenario(experiment_file, "scenario", rel)?;
         let scenario = Scenario::from_toml_str(&file, &text)?;
         let table: toml::Table =
             toml::from_str(&text).map_err(|e| InputError::Syntax { file: file.clone(), format: "TOML", reason: e.to_string() })?;
@@ -152,7 +152,17 @@ impl ScenarioSource {
 /// file names them.
 fn parse(file: &Path, size: Size) -> Result<(String, ExperimentFile), InputError> {
     let text = read_file(file)?;
-    let mut raw: ExperimentFile = from_toml(file, &text)?;
+    let mut raw: ExperimentFile = from_toml(file, &text).map_err(|e| match toml::from_str::<toml::Table>(&text) {
+        Ok(t) if locate::looks_like_scenario(&t) => InputError::Syntax {
+            file: file.to_path_buf(),
+            format: "experiment file",
+            reason: "this is a scenario file (it has scenario sections such as [bounds] and no [[planner]]); \
+                     `run` takes an experiment file, which names its scenario in `scenario = \"…\"` and lists the \
+                     planners to fly, e.g. experiments/paper_3uav.toml"
+                .into(),
+        },
+        _ => e,
+    })?;
     if size == Size::Full
         && let Some(family) = raw.family.as_mut()
         && let Some(full) = family.get(families::FULL_INSTANCES).cloned()
@@ -435,6 +445,40 @@ mod tests {
         assert!(m.contains("sweep.values[1]") && m.contains("family.uavs"), "{m}");
         let m = err("", "[sweep]\nparameter = \"family.uavs\"\nvalues = [4]");
         assert!(m.contains("sweep.parameter") && m.contains("no [family]"), "{m}");
+    }
+
+    #[test]
+    fn a_missing_scenario_names_the_field_the_folder_and_the_scenarios_there() {
+        let d = tempfile::tempdir().unwrap();
+        std::fs::create_dir(d.path().join("scenarios")).unwrap();
+        write(&d.path().join("scenarios"), "s.toml", SCEN);
+        let e = write(d.path(), "e.toml", "name = \"m\"\nscenario = \"scenarios/nope.toml\"\n[[planner]]\nkind = \"dnmpc\"\n");
+        let err = Experiment::load(&e).unwrap_err().to_string();
+        for part in [
+            "e.toml",
+            "field `scenario`",
+            "`scenarios/nope.toml`",
+            &d.path().display().to_string(),
+            "scenario files there: scenarios/s.toml",
+        ] {
+            assert!(err.contains(part), "`{part}` not in: {err}");
+        }
+        // A swept scenario file too, naming its value.
+        let e = write(d.path(), "e2.toml", "name = \"m\"\nscenario = \"scenarios/s.toml\"\n[sweep]\nparameter = \"scenario\"\nvalues = [\"scenarios/s.toml\", \"s2.toml\"]\n[[planner]]\nkind = \"dnmpc\"\n");
+        let err = Experiment::load(&e).unwrap_err().to_string();
+        assert!(err.contains("field `sweep.values[1]`") && err.contains("scenarios/s.toml"), "{err}");
+    }
+
+    #[test]
+    fn a_scenario_passed_as_an_experiment_is_named_as_such() {
+        let d = tempfile::tempdir().unwrap();
+        let s = write(d.path(), "s.toml", SCEN);
+        let err = Experiment::load(&s).unwrap_err().to_string();
+        assert!(err.contains("s.toml") && err.contains("this is a scenario file") && err.contains("scenario = "), "{err}");
+        // Any other unknown field keeps its own message.
+        let e = write(d.path(), "e.toml", "name = \"m\"\nscenario = \"s.toml\"\ncolour = 1\n[[planner]]\nkind = \"dnmpc\"\n");
+        let err = Experiment::load(&e).unwrap_err().to_string();
+        assert!(err.contains("colour") && !err.contains("scenario file"), "{err}");
     }
 
     #[test]

@@ -1,7 +1,6 @@
 //! The `[sweep]` section: which parameter an experiment varies, as a typed [`Target`], and the
 //! values it takes (one run per value).
 
-use planners::error::read_file;
 use planners::{FieldError, InputError, Scenario};
 use serde::Deserialize;
 use sim::cell::Cell;
@@ -98,8 +97,7 @@ impl Sweep {
             for (vi, v) in raw.values.iter().enumerate() {
                 let rel =
                     v.as_str().ok_or_else(|| bad(format!("sweep.values[{vi}]"), format!("expected a scenario file name, got {v}")))?;
-                let f = file.parent().unwrap_or(Path::new(".")).join(rel);
-                let text = read_file(&f)?;
+                let (f, text) = super::locate::read_scenario(file, &format!("sweep.values[{vi}]"), Path::new(rel))?;
                 scenarios.push((Scenario::from_toml_str(&f, &text)?, text));
             }
         }
