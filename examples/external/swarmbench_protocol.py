@@ -2,8 +2,8 @@
 
 The harness starts the planner program and talks to it over newline-delimited JSON: one JSON
 object per line on the planner's stdin (requests) and stdout (replies). stdout is reserved for
-the protocol: log to stderr (the harness copies it to `external_<label>_<run>.stderr.log` in the
-results folder). The exchange:
+the protocol: log to stderr (the harness copies it to `logs/<label>_<run>/external.stderr.log` in
+the results folder). The exchange:
 
     harness -> {"type": "hello", "protocol": 1, "scenario": {...}, "params": {...}, ...}
     planner <- {"type": "hello", "protocol": 1, "planner": {"name": ..., "version": ...}}
@@ -15,7 +15,7 @@ results folder). The exchange:
 At any point the planner may answer {"type": "error", "message": "..."} instead: the run then
 fails with that message. `serve` below runs that loop for a planner object with three methods,
 `hello(msg) -> dict`, `step(msg) -> list of per-UAV dicts` and `bye(msg)`; the message
-formats are in sim/protocol/*.schema.json and the README ("Adding a planner in Python").
+formats are in sim/protocol/*.schema.json and docs/external-planners.md.
 """
 
 import json

@@ -33,9 +33,10 @@ fn time_cap_s(s: &str) -> std::result::Result<f64, String> {
     in_range(s, planners::scenario::validate::limits::TIME_CAP_S)
 }
 
+/// The parsed command line; public so that a test can parse the documentation's commands with it.
 #[derive(Debug, Parser)]
 #[command(name = "swarmbench", version, about = "Benchmark and comparison harness for UAV-swarm trajectory planners")]
-struct Cli {
+pub struct Cli {
     #[command(subcommand)]
     command: Command,
 }

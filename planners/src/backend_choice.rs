@@ -16,8 +16,8 @@ pub enum BackendKind {
     /// Projected Newton in log-ω ([`Native`]), configured by the planner's `solver` settings.
     #[default]
     Native,
-    /// Ipopt with an L-BFGS Hessian, configured by the planner's `ipopt` settings (needs the
-    /// `ipopt` cargo feature, on by default).
+    /// Ipopt, configured by the planner's `ipopt` settings: the exact Hessian by default,
+    /// L-BFGS with `hessian = "limited_memory"` (needs the `ipopt` cargo feature, on by default).
     Ipopt,
     /// OpEn's PANOC, configured by the planner's `open` settings (needs the `open` cargo
     /// feature, on by default).

@@ -1,4 +1,4 @@
-//! The summary row of a run (definitions in ERRATA, "Metrics", and the README's column list).
+//! The summary row of a run (definitions in ERRATA, "Metrics", and docs/columns.md).
 
 use crate::cell::{Cell, Row};
 use crate::outcome::{classify, Outcome, OutcomeFacts};

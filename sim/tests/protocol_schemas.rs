@@ -280,3 +280,31 @@ fn broken_messages_fail_the_schemas() {
     h["scenario"]["horizon"]["stages"] = json!(2.5);
     assert!(sc.check("hello.schema.json", &h).is_err());
 }
+
+#[test]
+fn the_status_enum_is_every_status_the_harness_accepts() {
+    use planners::planner::SolveStatus::{self, *};
+    // Every variant, guarded by an exhaustive match: a new status does not compile here until
+    // it is listed, and then this test demands it in the schema.
+    let all = [Converged, MaxIterations, Stalled, Stagnated, Failed, NoPath, Aborted];
+    let _exhaustive = |s: SolveStatus| match s {
+        Converged | MaxIterations | Stalled | Stagnated | Failed | NoPath | Aborted => (),
+    };
+    let sc = Schemas::load();
+    let mut schema: Vec<&str> =
+        sc.0["common.schema.json"]["$defs"]["status"]["enum"].as_array().unwrap().iter().map(|v| v.as_str().unwrap()).collect();
+    let mut accepted: Vec<&str> = all.iter().map(|s| s.as_str()).collect();
+    schema.sort_unstable();
+    accepted.sort_unstable();
+    assert_eq!(schema, accepted, "sim/protocol/common.schema.json's status enum differs from what the harness accepts");
+    // The harness parses each of them from a reply, and a plan carrying it validates.
+    let s = scenario("paper_3uav.toml");
+    let plan = &talk("template_planner.py", &[hello(&s), step(&s, 0)])[1];
+    for status in all {
+        let parsed: SolveStatus = serde_json::from_value(json!(status.as_str())).unwrap();
+        assert_eq!(parsed, status);
+        let mut p = plan.clone();
+        p["uavs"][0]["status"] = json!(status.as_str());
+        sc.check("plan.schema.json", &p).unwrap_or_else(|e| panic!("{}: {e}", status.as_str()));
+    }
+}

@@ -6,7 +6,7 @@
 #     folder (own munge key and socket, own ports: a SLURM installation already on the machine
 #     is not touched), and waits until the node is idle;
 #  3. submits experiments/slurm_sweep.sbatch as a job array of SHARDS tasks and its merge job
-#     (afterok dependency), exactly as the README tells users to, and waits for both
+#     (afterok dependency), exactly as docs/cluster-runs.md tells users to, and waits for both
 #     (bounded by SLURM_TEST_TIMEOUT);
 #  4. `swarmbench compare`s the merged folder with the reference: every non-timing column of
 #     summary.parquet and steps.parquet must be identical;

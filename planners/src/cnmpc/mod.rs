@@ -37,7 +37,7 @@ pub struct CnmpcKind;
 impl PlannerKind for CnmpcKind {
     const NAME: &'static str = "cnmpc";
     const SUMMARY: &'static str =
-        "centralized NMPC: all UAVs' 3M segments and one ω in one NLP, coupled pair terms, native projected Newton or Ipopt";
+        "centralized NMPC: all UAVs' 3M segments and one ω in one NLP, coupled pair terms, native projected Newton, Ipopt or OpEn PANOC";
     type Params = CnmpcParams;
     fn build(s: &Scenario, params: CnmpcParams, _ctx: &BuildContext) -> Result<Box<dyn Planner>, FieldError> {
         Ok(Box::new(Cnmpc::new(s, params)?))

@@ -12,7 +12,8 @@ use serde::{Deserialize, Serialize};
 #[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct CnmpcParams {
-    /// Which solver backend solves the joint NLP: `native` (default) or `ipopt`.
+    /// Which solver backend solves the joint NLP: `native` (default), `ipopt` or `open`
+    /// (OpEn's PANOC at its default settings).
     pub backend: BackendKind,
     /// Stopping rules of the native solver.
     pub solver: Settings,

@@ -360,7 +360,7 @@ impl ProjectedNewton {
     /// with weight ω^(−α) ≈ 1e9 it rises like a wall once the step activates it. The Newton
     /// step from the inactive side runs far into the wall, halving needs 7–30 trials to get
     /// back in front of it, lands short of it, and the next iteration does the same again
-    /// (README, Performance: 80 % of all evaluations were such trials). So the first trial is
+    /// (on the closed-loop paper flight 80 % of all evaluations were such trials). So the first trial is
     /// the Newton arc point P(y + d); when it fails, the segment ψ(s) = f(y + s·Δ), s ∈ [0, 1],
     /// to it is modelled as the quadratic model plus a one-sided wall, ψ(s) ≈ q(s) +
     /// K·max(0, s − s_w)², whose two unknowns (K, s_w) follow from the trial's value and slope

@@ -2,8 +2,8 @@
 //!
 //! Harness → planner: [`Request`] (`hello`, then one `step` per control step, then `bye`).
 //! Planner → harness: [`Reply`] (`hello` once, one `plan` per `step`, or `error` at any time).
-//! The JSON Schema of every message is in `sim/protocol/`; the README's "Adding a planner in
-//! Python" describes the exchange. Indices are 0-based throughout (UAV `i` is `uavs[i]`),
+//! The JSON Schema of every message is in `sim/protocol/`; `docs/external-planners.md`
+//! describes the exchange. Indices are 0-based throughout (UAV `i` is `uavs[i]`),
 //! vectors are `[x, y, z]` (obstacle axes `[x, y]`), units SI.
 //!
 //! The request side borrows the harness's own types where their JSON form is already the
