@@ -8,6 +8,7 @@
 pub mod crazyswarm;
 pub mod run;
 pub mod samples;
+pub mod septic;
 
 use thiserror::Error;
 

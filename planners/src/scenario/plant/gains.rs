@@ -1,6 +1,6 @@
 //! Gains and rates of the on-board cascade, as the Crazyflie firmware ships them.
 //!
-//! Source: Bitcraze crazyflie-firmware, `src/platform/interface/platform_defaults_cf2.h`
+//! Source: Bitcraze crazyflie-firmware release 2025.02, `src/platform/interface/platform_defaults_cf2.h`
 //! (default PID gains) and `src/modules/interface/stabilizer_types.h`
 //! (`RATE_MAIN_LOOP 1000 Hz`, `ATTITUDE_RATE RATE_500_HZ`); `controller_pid.c` runs the
 //! attitude PID and the rate PID both at `ATTITUDE_RATE` = 500 Hz (older firmware ran the

@@ -7,12 +7,17 @@
 //! default taken from a cited identification or stated as a choice ([`vehicle`], [`gains`],
 //! [`quadrotor`]), and any of them can be overridden in `[plant.vehicle]`, `[plant.gains]`,
 //! `[plant.mocap]`, `[plant.link]`. The dynamics themselves live in the `sim` crate; these
-//! are the file's types and their validation.
+//! are the file's types and their validation. The firmware release modelled is
+//! crazyflie-firmware 2025.02 ([`firmware`]); the real-flight error sources are [`effects`].
 
+pub mod effects;
+pub mod firmware;
 pub mod gains;
 pub mod quadrotor;
 pub mod vehicle;
 
+pub use effects::{AdaptationParams, AeroParams, BatteryParams, ThrustParams};
+pub use firmware::FirmwareParams;
 pub use gains::{Gains, Pid};
 pub use quadrotor::{LinkParams, MocapParams, QuadrotorConfig};
 pub use vehicle::VehicleParams;

@@ -7,6 +7,8 @@
 //! - command link (Crazyradio PA, 2 Mbit/s): 10 ms from the planner's command to the
 //!   vehicle's controller (radio round trip and the ground station's send loop).
 
+use super::effects::{self, AdaptationParams, AeroParams, BatteryParams, ThrustParams};
+use super::firmware::FirmwareParams;
 use super::gains::Gains;
 use super::vehicle::VehicleParams;
 use crate::error::FieldError;
@@ -52,8 +54,13 @@ pub struct QuadrotorConfig {
     pub physics_hz: f64,
     pub vehicle: VehicleParams,
     pub gains: Gains,
+    pub firmware: FirmwareParams,
     pub mocap: MocapParams,
     pub link: LinkParams,
+    pub thrust: ThrustParams,
+    pub battery: BatteryParams,
+    pub adaptation: AdaptationParams,
+    pub aero: AeroParams,
 }
 
 impl Default for QuadrotorConfig {
@@ -62,22 +69,33 @@ impl Default for QuadrotorConfig {
             physics_hz: 1000.0,
             vehicle: VehicleParams::default(),
             gains: Gains::default(),
+            firmware: FirmwareParams::default(),
             mocap: MocapParams::default(),
             link: LinkParams::default(),
+            thrust: ThrustParams::default(),
+            battery: BatteryParams::default(),
+            adaptation: AdaptationParams::default(),
+            aero: AeroParams::default(),
         }
     }
 }
 
 impl QuadrotorConfig {
     /// The idealised plant of the double-integrator comparison: no noise, no delays, fast
-    /// motors (1 ms) and the fast inner loop of [`Gains::fast`], RK4 at 8 kHz.
+    /// motors (1 ms) and the fast inner loop of [`Gains::fast`], RK4 at 8 kHz, no gyro filter
+    /// or estimator lag, no aerodynamics beyond thrust, no adaptation.
     pub fn ideal() -> Self {
         Self {
             physics_hz: 8000.0,
             vehicle: VehicleParams { motor_tau_s: 0.001, ..VehicleParams::default() },
             gains: Gains::fast(),
+            firmware: FirmwareParams::ideal(),
             mocap: MocapParams { latency_s: 0.0, position_sigma_m: 0.0, velocity_sigma_m_s: 0.0 },
             link: LinkParams { delay_s: 0.0 },
+            thrust: ThrustParams::default(),
+            battery: BatteryParams::default(),
+            adaptation: AdaptationParams { enabled: false, ..AdaptationParams::default() },
+            aero: AeroParams::none(),
         }
     }
 
@@ -95,6 +113,7 @@ impl QuadrotorConfig {
         positive(&f("physics_hz"), self.physics_hz)?;
         self.vehicle.validate(&f("vehicle"), g)?;
         self.gains.validate(&f("gains"))?;
+        effects::validate(&self.thrust, &self.battery, &self.adaptation, &self.aero, prefix)?;
         if self.physics_hz < 10.0 / control_period_s {
             return Err(FieldError::new(
                 f("physics_hz"),
@@ -108,6 +127,7 @@ impl QuadrotorConfig {
                 Ok(())
             }
         };
+        self.firmware.validate(&f("firmware"), self.physics_hz)?;
         whole(f("physics_hz"), "the control period Δ", control_period_s)?;
         whole(f("gains.attitude_hz"), "the attitude-loop period", 1.0 / self.gains.attitude_hz)?;
         whole(f("gains.rate_hz"), "the rate-loop period", 1.0 / self.gains.rate_hz)?;
@@ -138,5 +158,15 @@ mod tests {
         assert_eq!(c.validate("plant", 0.04, 9.81).unwrap_err().field, "plant.physics_hz");
         let c = QuadrotorConfig { physics_hz: 1100.0, ..Default::default() };
         assert_eq!(c.validate("plant", 0.04, 9.81).unwrap_err().field, "plant.gains.attitude_hz");
+        let c = QuadrotorConfig { firmware: FirmwareParams { estimator_hz: 300.0, ..Default::default() }, ..Default::default() };
+        let e = c.validate("plant", 0.04, 9.81).unwrap_err();
+        assert_eq!(e.field, "plant.firmware.estimator_hz");
+        assert!(e.reason.contains("dividing physics_hz"), "{}", e.reason);
+        let c = QuadrotorConfig { firmware: FirmwareParams { gyro_lpf_hz: 600.0, ..Default::default() }, ..Default::default() };
+        assert!(c.validate("plant", 0.04, 9.81).unwrap_err().reason.contains("Nyquist"));
+        let c = QuadrotorConfig { thrust: ThrustParams { scale: 0.2 }, ..Default::default() };
+        assert_eq!(c.validate("plant", 0.04, 9.81).unwrap_err().field, "plant.thrust.scale");
+        let c = QuadrotorConfig { adaptation: AdaptationParams { gain_per_s: -1.0, ..Default::default() }, ..Default::default() };
+        assert_eq!(c.validate("plant", 0.04, 9.81).unwrap_err().field, "plant.adaptation.gain_per_s");
     }
 }

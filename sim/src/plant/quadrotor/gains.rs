@@ -41,8 +41,8 @@ mod tests {
     fn firmware_roll_rate_gain_in_si() {
         let v = VehicleParams::default();
         let si = RateGainsSi::new(&Gains::default(), &v);
-        // 250 · (180/π) · 2 · (0.149/65535) · 0.0325 ≈ 2.12e-3 N·m per rad/s: ≈ 150/s over Ixx
+        // 250 · (180/π) · 2 · (0.1597/65535) · 0.0325 ≈ 2.27e-3 N·m per rad/s: ≈ 137/s over Ixx
         let bw = si.kp[0] / v.inertia_kg_m2[0];
-        assert!((bw - 152.0).abs() < 3.0, "{bw}");
+        assert!((bw - 137.0).abs() < 1.0, "{bw}");
     }
 }

@@ -38,14 +38,18 @@ impl Mixer {
         (t, tau)
     }
 
-    /// Motor thrusts that realise (thrust, torque), each clamped into the motor limits
-    /// (per-motor saturation, as the legacy firmware power distribution clamps each PWM).
+    /// Motor thrusts that realise (thrust, torque) within the motor limits as
+    /// `powerDistributionCap` of crazyflie-firmware 2025.02 does it
+    /// (`src/modules/src/power_distribution_quadrotor.c`): if a motor exceeds the maximum, all
+    /// four are lowered by that excess (the torque is kept, thrust gives way), then each is
+    /// raised to the minimum.
     pub fn motors(&self, thrust: f64, torque: &Vec3) -> [f64; 4] {
-        std::array::from_fn(|i| {
-            let f = thrust / 4.0 + torque.x * Y[i] / (4.0 * self.lever) - torque.y * X[i] / (4.0 * self.lever)
-                + torque.z * SPIN[i] / (4.0 * self.kappa);
-            f.clamp(self.min, self.max)
-        })
+        let f: [f64; 4] = std::array::from_fn(|i| {
+            thrust / 4.0 + torque.x * Y[i] / (4.0 * self.lever) - torque.y * X[i] / (4.0 * self.lever)
+                + torque.z * SPIN[i] / (4.0 * self.kappa)
+        });
+        let excess = (f.iter().cloned().fold(f64::MIN, f64::max) - self.max).max(0.0);
+        f.map(|x| (x - excess).max(self.min))
     }
 
     /// Largest collective thrust.
@@ -68,8 +72,12 @@ mod tests {
         // a positive roll torque (about +x, right-handed) lifts the left side (motors 3, 4 at y > 0)
         let f = m.motors(0.3, &Vec3::new(1e-4, 0.0, 0.0));
         assert!(f[3] > f[0] && f[2] > f[1]);
-        // saturation clamps each motor
+        // saturation lowers all four equally: the torque survives, the thrust gives way
+        let max = VehicleParams::default().motor_max_n;
         let f = m.motors(10.0, &Vec3::zeros());
-        assert!(f.iter().all(|&x| x == VehicleParams::default().motor_max_n));
+        assert!(f.iter().all(|&x| (x - max).abs() < 1e-15));
+        let f = m.motors(4.0 * max, &tau);
+        let (t, back) = m.wrench(&f);
+        assert!((back - tau).norm() < 1e-15 && t < 4.0 * max && (f.iter().cloned().fold(0.0, f64::max) - max).abs() < 1e-15);
     }
 }

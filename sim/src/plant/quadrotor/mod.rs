@@ -9,8 +9,11 @@
 //! ([`sensing`]). Parameters, their sources and their validation are the scenario's `[plant]`
 //! types, `planners::scenario::plant`.
 
+#[cfg(test)]
+mod analytic;
 pub mod controller;
 pub mod gains;
+pub mod lpf;
 pub mod mixer;
 pub mod pid;
 pub mod reference;

@@ -1,23 +1,32 @@
-//! One discrete PID as the firmware's `pidUpdate` computes it: e = desired − measured,
-//! ∫e dt clamped to ±limit, derivative (e − e_prev)/dt, output kp·e + ki·∫ + kd·ė.
+//! One discrete PID as crazyflie-firmware 2025.02's `pidUpdate` (`src/utils/src/pid.c`)
+//! computes it: e = desired − measured, output kp·e + kd·(−Δmeasured/dt) + ki·∫e dt with the
+//! integral clamped to ±limit before use. The derivative acts on the measurement, so a
+//! setpoint step gives no derivative kick.
 
 use planners::scenario::plant::Pid;
 
 #[derive(Debug, Clone, Default)]
 pub struct PidState {
     integral: f64,
-    prev: Option<f64>,
+    prev_measured: Option<f64>,
 }
 
 impl PidState {
-    /// One update with error `e` over `dt`. The first update has no derivative kick (the
-    /// firmware resets its PIDs to the current state when a setpoint mode starts).
-    pub fn update(&mut self, pid: &Pid, e: f64, dt: f64) -> f64 {
-        self.integral = (self.integral + e * dt).clamp(-pid.i_limit, pid.i_limit);
-        let de = self.prev.map_or(0.0, |p| (e - p) / dt);
-        self.prev = Some(e);
-        pid.kp * e + pid.ki * self.integral + pid.kd * de
+    /// One update towards `desired` from `measured` over `dt`; `error` is desired − measured
+    /// as the caller computes it (angle wrapping), `delta` how to difference two measurements
+    /// (wrapping again for yaw). The first update has no derivative (`pidReset` sets the
+    /// previous measurement to the current one when a setpoint mode starts).
+    pub fn update(&mut self, pid: &Pid, error: f64, measured: f64, dt: f64, delta: impl Fn(f64, f64) -> f64) -> f64 {
+        let d = self.prev_measured.map_or(0.0, |p| -delta(measured, p) / dt);
+        self.prev_measured = Some(measured);
+        self.integral = (self.integral + error * dt).clamp(-pid.i_limit, pid.i_limit);
+        pid.kp * error + pid.kd * d + pid.ki * self.integral
     }
+}
+
+/// The plain difference of two measurements.
+pub fn plain(now: f64, prev: f64) -> f64 {
+    now - prev
 }
 
 #[cfg(test)]
@@ -25,14 +34,17 @@ mod tests {
     use super::*;
 
     #[test]
-    fn integral_is_clamped_and_derivative_starts_at_zero() {
+    fn integral_is_clamped_and_derivative_acts_on_the_measurement() {
         let pid = Pid { kp: 1.0, ki: 10.0, kd: 0.5, i_limit: 0.1 };
         let mut s = PidState::default();
-        assert_eq!(s.update(&pid, 1.0, 0.01), 1.0 + 10.0 * 0.01);
+        assert_eq!(s.update(&pid, 1.0, 0.0, 0.01, plain), 1.0 + 10.0 * 0.01);
         for _ in 0..100 {
-            s.update(&pid, 1.0, 0.01);
+            s.update(&pid, 1.0, 0.0, 0.01, plain);
         }
-        assert!((s.update(&pid, 1.0, 0.01) - (1.0 + 10.0 * 0.1)).abs() < 1e-12);
-        assert!((s.update(&pid, 2.0, 0.01) - (2.0 + 1.0 + 0.5 * 100.0)).abs() < 1e-12);
+        assert!((s.update(&pid, 1.0, 0.0, 0.01, plain) - (1.0 + 10.0 * 0.1)).abs() < 1e-12);
+        // a setpoint step (error 1 → 2, measurement unchanged): no derivative kick
+        assert!((s.update(&pid, 2.0, 0.0, 0.01, plain) - (2.0 + 1.0)).abs() < 1e-12);
+        // the measurement rising by 0.01 in 0.01 s: D = −kd · 1
+        assert!((s.update(&pid, 1.99, 0.01, 0.01, plain) - (1.99 + 1.0 - 0.5)).abs() < 1e-12);
     }
 }
