@@ -16,6 +16,8 @@
 pub mod apf;
 pub mod attitude;
 pub mod backend_choice;
+pub mod bvc;
+pub mod cbf;
 pub mod cnmpc;
 pub mod cost;
 pub mod dnmpc;
@@ -32,6 +34,7 @@ pub mod neighbours;
 pub mod nlp;
 pub mod obstacle;
 pub mod open_panoc;
+pub mod orca;
 pub mod plan;
 pub mod planner;
 pub mod scenario;

@@ -16,6 +16,9 @@ pub const PLANNERS: &[PlannerEntry] = &[
     PlannerEntry::of::<planners::cnmpc::CnmpcKind>(),
     PlannerEntry::of::<planners::luis_qp::LuisQpKind>(),
     PlannerEntry::of::<planners::hybrid_astar::HybridAstarKind>(),
+    PlannerEntry::of::<planners::orca::OrcaKind>(),
+    PlannerEntry::of::<planners::bvc::BvcKind>(),
+    PlannerEntry::of::<planners::cbf::CbfKind>(),
     PlannerEntry::of::<crate::external::ExternalKind>(),
 ];
 

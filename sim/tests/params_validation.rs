@@ -36,6 +36,26 @@ fn bad_tables(kind: &str) -> Vec<(toml::Table, &'static str)> {
         "luis_qp" => vec![backup(), (toml::toml! { steps = 0 }, "steps"), (toml::toml! { step_s = -0.2 }, "step_s"), unknown()],
         "apf" => vec![(toml::toml! { k_p = -1.0 }, "k_p"), (toml::toml! { obstacle_influence_m = 0.0 }, "obstacle_influence_m"), unknown()],
         "hybrid_astar" => vec![(toml::toml! { cell_m = -1.0 }, "cell_m"), (toml::toml! { replan_every = 0 }, "replan_every"), unknown()],
+        "orca" => vec![
+            (toml::toml! { time_horizon_s = 0.0 }, "time_horizon_s"),
+            (toml::toml! { polygon_sides = 2 }, "polygon_sides"),
+            (toml::toml! { obstacle_margin_m = -0.1 }, "obstacle_margin_m"),
+            (toml::toml! { velocity_time_constant_s = 0.0 }, "velocity_time_constant_s"),
+            unknown(),
+        ],
+        "bvc" => vec![
+            backup(),
+            (toml::toml! { steps = 0 }, "steps"),
+            (toml::toml! { cell_relaxation_m = 0.0 }, "cell_relaxation_m"),
+            (toml::toml! { right_hand_offset_m = -1.0 }, "right_hand_offset_m"),
+            unknown(),
+        ],
+        "cbf" => vec![
+            (toml::toml! { gamma = 0.0 }, "gamma"),
+            (toml::toml! { alpha_m_s2 = -0.1 }, "alpha_m_s2"),
+            (toml::toml! { k_v = -1.0 }, "k_v"),
+            unknown(),
+        ],
         "external" => vec![
             (toml::Table::new(), "command"),
             (toml::toml! { command = ["python3"] timeout_s = 0.0 }, "timeout_s"),

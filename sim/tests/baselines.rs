@@ -1,0 +1,72 @@
+//! The field's baselines (`orca`, `bvc`, `cbf`) flown through the benchmark's closed loop:
+//! two UAVs head-on, a UAV that starts at its goal, and `cbf`'s barrier on a dense swap.
+
+mod common;
+
+use planners::cbf::{ball_radius, Pair};
+use planners::Scenario;
+use sim::metrics::{summarize, Summary};
+use sim::records::RunRecord;
+use sim::runner::{run, Quiet, RunOptions};
+
+fn fly(kind: &str, s: &Scenario) -> (RunRecord, Summary) {
+    let mut p = sim::registry::planner(kind, s, &toml::Table::new()).unwrap_or_else(|e| panic!("{kind}: {e}"));
+    let rec = run(s, p.as_mut(), kind, &RunOptions::default(), &mut Quiet).unwrap();
+    let sum = summarize(&rec, s);
+    (rec, sum)
+}
+
+/// Two UAVs 4 m apart flying through each other's start.
+#[test]
+fn two_uavs_head_on_pass_keeping_xi_pr() {
+    let s = common::circle_swap(2, 2.0, 40.0);
+    for kind in ["orca", "bvc", "cbf"] {
+        let (_, f) = fly(kind, &s);
+        eprintln!(
+            "{kind}: head-on reached = {} at {:.2} s, min separation {:.4} m (ξ_pr {}), failed steps {}",
+            f.reached, f.t_final_s, f.min_inter_uav_distance, s.safety.xi_pr, f.solver_failures
+        );
+        assert!(f.reached, "{kind}: {f:?}");
+        assert!(f.min_inter_uav_distance >= s.safety.xi_pr, "{kind}: {}", f.min_inter_uav_distance);
+    }
+}
+
+/// A UAV that starts at rest at its goal does not move (the run ends at once, reached).
+#[test]
+fn a_uav_at_its_goal_stays_there() {
+    let mut s = common::circle_swap(1, 1.0, 5.0);
+    s.uavs[0].target_position = s.uavs[0].position;
+    s.termination.tolerance_m = 1e-9;
+    for kind in ["orca", "bvc", "cbf"] {
+        let mut p = sim::registry::planner(kind, &s, &toml::Table::new()).unwrap();
+        let rec = run(&s, p.as_mut(), kind, &RunOptions::default(), &mut Quiet).unwrap();
+        let moved = rec.records.iter().map(|r| (r.state.p - s.uavs[0].position).norm()).fold(0.0, f64::max);
+        assert!(moved < 1e-6, "{kind} moved {moved} m");
+    }
+}
+
+/// `cbf` on 8 UAVs swapping across a 1.5 m circle: the smallest pairwise barrier h over all
+/// steps and pairs, evaluated at the true states.
+#[test]
+fn cbf_keeps_every_pairwise_barrier_on_a_dense_swap() {
+    let s = common::circle_swap(8, 1.5, 60.0);
+    let (rec, f) = fly("cbf", &s);
+    let alpha = ball_radius(&s.bounds);
+    let n = s.uavs.len();
+    let mut worst = f64::INFINITY;
+    for step in rec.records.chunks(n) {
+        for i in 0..n {
+            for j in i + 1..n {
+                let (a, b) = (&step[i].state, &step[j].state);
+                let h = Pair { dp: a.p - b.p, dv: a.v - b.v, ds: s.safety.xi_pr, a: 2.0 * alpha }.h();
+                worst = worst.min(h);
+            }
+        }
+    }
+    eprintln!(
+        "cbf dense swap: reached = {} at {:.2} s, min h = {worst:.3e} m/s, min separation {:.4} m, barrier-infeasible steps {}",
+        f.reached, f.t_final_s, f.min_inter_uav_distance, f.solver_failures
+    );
+    assert!(worst >= -1e-3, "{worst}");
+    assert!(f.min_inter_uav_distance >= s.safety.xi_pr - 1e-3, "{}", f.min_inter_uav_distance);
+}
