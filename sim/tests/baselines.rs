@@ -70,3 +70,29 @@ fn cbf_keeps_every_pairwise_barrier_on_a_dense_swap() {
     assert!(worst >= -1e-3, "{worst}");
     assert!(f.min_inter_uav_distance >= s.safety.xi_pr - 1e-3, "{}", f.min_inter_uav_distance);
 }
+
+/// Not a check: prints each baseline's median per-UAV compute time per step (and per QP solve)
+/// on a 32-UAV circle
+/// swap (8 m across, first 10 s). Run with `--ignored --nocapture`.
+#[test]
+#[ignore]
+fn compute_per_step_at_n32() {
+    let s = common::circle_swap(32, 4.0, 10.0);
+    for kind in ["orca", "bvc", "cbf", "apf", "luis_qp"] {
+        let (rec, f) = fly(kind, &s);
+        let mut t: Vec<f64> = rec.records.iter().map(|r| r.compute_time_s).collect();
+        t.sort_by(f64::total_cmp);
+        // Steps that solved a QP (bvc and luis_qp follow their plan in between).
+        let mut solved: Vec<f64> = rec.records.iter().filter(|r| r.solver_time_s.is_finite()).map(|r| r.compute_time_s).collect();
+        solved.sort_by(f64::total_cmp);
+        let med_solved = if solved.is_empty() { f64::NAN } else { solved[solved.len() / 2] };
+        eprintln!(
+            "{kind}: n = 32, median compute per UAV and step {:.1} µs (per QP solve {:.1} µs), p99 {:.1} µs, min separation {:.3} m, failed steps {}",
+            t[t.len() / 2] * 1e6,
+            med_solved * 1e6,
+            t[t.len() * 99 / 100] * 1e6,
+            f.min_inter_uav_distance,
+            f.solver_failures
+        );
+    }
+}

@@ -24,12 +24,15 @@ use sim::runner::{run, Quiet, RunOptions};
 use std::io::Write;
 use std::process::{Command, Stdio};
 
+/// One agent of a query: position, velocity, preferred velocity.
+type Agent = ([f64; 2], [f64; 2], [f64; 2]);
+
 fn pyrvo() -> bool {
     Command::new("python3").args(["-c", "import pyrvo"]).status().is_ok_and(|s| s.success())
 }
 
 /// RVO2's velocities for `queries` (agents as (p, v, pref)).
-fn rvo2(params: &serde_json::Value, obstacles: &[Vec<[f64; 2]>], queries: &[Vec<([f64; 2], [f64; 2], [f64; 2])>]) -> Vec<Vec<[f64; 2]>> {
+fn rvo2(params: &serde_json::Value, obstacles: &[Vec<[f64; 2]>], queries: &[Vec<Agent>]) -> Vec<Vec<[f64; 2]>> {
     let q: Vec<Vec<serde_json::Value>> = queries
         .iter()
         .map(|agents| agents.iter().map(|(p, v, pref)| serde_json::json!({"p": p, "v": v, "pref": pref})).collect())
@@ -59,7 +62,7 @@ fn orca_velocities_against_rvo2_on_a_flight() {
     let max_speed = 0.4;
     let dt = s.horizon.control_period_s;
     let poly = circumscribed_polygon([0.0, 0.0], 0.3, prm.polygon_sides);
-    let queries: Vec<Vec<([f64; 2], [f64; 2], [f64; 2])>> = rec
+    let queries: Vec<Vec<Agent>> = rec
         .records
         .chunks(n)
         .step_by(10)
@@ -99,7 +102,7 @@ fn orca_velocities_against_rvo2_on_a_flight() {
 fn compare(
     params: &serde_json::Value,
     obstacles: &[Vec<[f64; 2]>],
-    queries: &[Vec<([f64; 2], [f64; 2], [f64; 2])>],
+    queries: &[Vec<Agent>],
     radius: f64,
     max_speed: f64,
     dt: f64,
@@ -165,9 +168,7 @@ fn orca_and_rvo2_differ_only_in_the_share_outside_the_velocity_obstacle() {
     // At rest, preferring to close: outside it, the constraint active.
     let outside = vec![([0.0, 0.0], [0.0, 0.0], [0.4, 0.0]), ([2.0, 0.0], [0.0, 0.0], [-0.4, 0.0])];
     let theirs = rvo2(&params, &[], &[inside.clone(), outside.clone(), collinear.clone()]);
-    let ours = |agents: &[([f64; 2], [f64; 2], [f64; 2])]| {
-        orca_velocity(&disc(agents[0].0, agents[0].1), &[disc(agents[1].0, agents[1].1)], &[], &q(agents[0].2))
-    };
+    let ours = |agents: &[Agent]| orca_velocity(&disc(agents[0].0, agents[0].1), &[disc(agents[1].0, agents[1].1)], &[], &q(agents[0].2));
     let (a, b) = (ours(&inside), theirs[0][0]);
     assert!((a[0] - b[0]).hypot(a[1] - b[1]) < 1e-5, "inside: {a:?} vs RVO2 {b:?}");
     // Outside: the margin to the cut-off circle is u = 2/τ − 0.35/τ = 0.165 m/s along x.

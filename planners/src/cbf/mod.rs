@@ -85,7 +85,7 @@ impl Cbf {
     pub fn new(s: &Scenario, params: CbfParams) -> Result<Self, FieldError> {
         params.validate()?;
         let alpha = params.alpha_m_s2.unwrap_or_else(|| ball_radius(&s.bounds));
-        if !(alpha > 0.0) {
+        if alpha.is_nan() || alpha <= 0.0 {
             return Err(FieldError::new(
                 "bounds.a_max",
                 "cbf needs an acceleration box that contains a ball about 0 (braking in every direction)",
