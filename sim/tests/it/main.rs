@@ -3,6 +3,7 @@
 //! binary linking the crate's whole dependency tree.
 
 mod common;
+mod baselines;
 mod closed_loop;
 mod external_apf_law;
 mod external_faults;
@@ -10,6 +11,7 @@ mod external_planner;
 mod joint_plan_cost;
 mod luis_octave;
 mod open_flight;
+mod orca_rvo2;
 mod params_validation;
 mod protocol_schemas;
 mod quadrotor_flight;

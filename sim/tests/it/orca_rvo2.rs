@@ -15,7 +15,7 @@
 //! without it; 251 and 220 of 312 agree to 1e-4 m/s. The flight test prints both and checks
 //! that at least two thirds agree.
 
-mod common;
+use crate::common;
 
 use planners::orca::{circumscribed_polygon, orca_velocity, Disc, OrcaParams, Query};
 use planners::scenario::ObstacleSpec;

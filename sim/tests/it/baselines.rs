@@ -1,7 +1,7 @@
 //! The field's baselines (`orca`, `bvc`, `cbf`) flown through the benchmark's closed loop:
 //! two UAVs head-on, a UAV that starts at its goal, and `cbf`'s barrier on a dense swap.
 
-mod common;
+use crate::common;
 
 use planners::cbf::{ball_radius, Pair};
 use planners::Scenario;

@@ -9,7 +9,7 @@ use std::time::{Duration, Instant};
 
 const BIN: &str = env!("CARGO_BIN_EXE_swarmbench");
 const ROOT: &str = env!("CARGO_MANIFEST_DIR");
-const SCEN: &str = include_str!("../experiments/scenarios/paper_3uav.toml");
+const SCEN: &str = include_str!("../../experiments/scenarios/paper_3uav.toml");
 
 /// An experiment flying the fault fixture in `mode` on paper_3uav with a `cap` s time cap.
 fn experiment(dir: &Path, mode: &str, cap: f64, pid_file: &Path, step_sleep_s: f64) -> PathBuf {
