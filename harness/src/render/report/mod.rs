@@ -12,6 +12,7 @@ pub mod claims;
 pub mod data;
 pub mod family;
 pub mod flight;
+pub mod flight_sensitivity;
 
 use crate::error::{Error, Result};
 use crate::experiment::Experiment;
@@ -32,6 +33,7 @@ const ORDER: &[&str] = &[
     "table2",
     "flight_sim",
     "model_mismatch",
+    "flight_sim_sensitivity",
     "packet_loss",
 ];
 
@@ -193,6 +195,7 @@ pub fn write_report(experiments_dir: &Path, results_dir: &Path) -> Result<Writte
         let sweep_column = e.sweep.as_ref().map(|s| s.column().to_string());
         let v = family::verdict(&e.name, &t, &dir, sweep_column.as_deref())
             .or_else(|| flight::verdict(&e.name, &t, &dir))
+            .or_else(|| flight_sensitivity::verdict(&e.name, &t))
             .unwrap_or_else(|| claims::verdict(&e.name, &t, &read));
         out += &format!("## {}\n\n{}\n\n**Paper.** {}\n\n", e.name, e.description, v.paper);
         let mut figures: Vec<String> = std::fs::read_dir(&dir)
