@@ -2,8 +2,20 @@
 //! manifest.json.
 use std::fmt::Write;
 
-const WANTED: &[&str] =
-    &["nalgebra", "polars", "plotters", "clarabel", "pathfinding", "rayon", "clap", "serde", "toml", "indicatif", "ipopt"];
+const WANTED: &[&str] = &[
+    "nalgebra",
+    "polars",
+    "plotters",
+    "clarabel",
+    "pathfinding",
+    "rayon",
+    "clap",
+    "serde",
+    "toml",
+    "indicatif",
+    "ipopt",
+    "optimization_engine",
+];
 
 fn main() {
     let lock = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../Cargo.lock");

@@ -1,7 +1,7 @@
-//! Hostile input through the binary (issue 14): every subcommand into a closed pipe and into
+//! Hostile input through the binary: every subcommand into a closed pipe and into
 //! /dev/full (no panic: exit 0 for `list`/`gen` to a closed pipe, else exit 1 with a
-//! message), clap range checks, unsafe labels and `--out` paths, and finite inputs that used
-//! to hang or run to an infinite cost.
+//! message), clap range checks, unsafe labels and `--out` paths, and finite inputs that could
+//! hang or run to an infinite cost.
 
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output, Stdio};

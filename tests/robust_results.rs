@@ -1,4 +1,4 @@
-//! Results that survive crashes and hostile input (issue 14), end to end through the binary:
+//! Results that survive crashes and hostile input, end to end through the binary:
 //! every file operation of a paper_3uav run interrupted (fault injection), SIGKILL at random
 //! instants, concurrent runs, incomplete merges, partial results in the report.
 //!

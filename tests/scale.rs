@@ -25,7 +25,6 @@ fn untimed(s: &Summary) -> Summary {
         median_solver_time_s: 0.0,
         avg_step_wall_time_s: 0.0,
         p99_step_wall_time_s: 0.0,
-        peak_rss_mib: 0.0,
         ..s.clone()
     }
 }

@@ -61,7 +61,7 @@ fn outcome_and_paired_tables_follow_the_summary_and_survive_a_merge() {
     // paired.csv: (0.4, 0.7, all) × one pair × the headline metrics.
     let (header, paired) = csv(&dir.join("paired.csv"));
     assert_eq!(&header[..4], ["beta2", "planner_a", "planner_b", "metric"]);
-    assert_eq!(paired.len(), 3 * harness::stats::paired::HEADLINE.len());
+    assert_eq!(paired.len(), 3 * harness::results::stats::paired::HEADLINE.len());
     let row = |g: &str, m: &str| paired.iter().find(|r| r["beta2"] == g && r["metric"] == m).unwrap().clone();
     // Time to goal pairs only runs that reached their targets: none here.
     assert_eq!(row("all", "t_final_s")["n_pairs"], "0");

@@ -211,9 +211,10 @@ fn dispatch(cmd: Command) -> Result<()> {
             }
             text += &format!("wrote {}", opts.out.join(&exp.name).display());
             println(&text)?;
-            let failed: Vec<_> = summaries.iter().filter(|s| !s.failure.is_empty()).collect();
-            for s in &failed {
-                eprintln!("run {} ({}) failed after {} steps: {}", s.run, s.planner, s.steps, s.failure);
+            let runs = crate::execute::selected_runs(&exp, opts.shard.as_ref());
+            let failed: Vec<_> = runs.iter().zip(&summaries).filter(|(_, s)| !s.failure.is_empty()).collect();
+            for (k, s) in &failed {
+                eprintln!("run {k} ({}) failed after {} steps: {}", s.planner, s.steps, s.failure);
             }
             if !failed.is_empty() {
                 return Err(Error::Run(format!(
@@ -295,25 +296,45 @@ fn dispatch(cmd: Command) -> Result<()> {
             }
         }
         Command::Solve { instance } => {
-            let inst = Instance::load(&instance)?;
-            let mut ws = Workspace::for_instance(&inst);
-            let mut backend = Native::new(inst.params.dim(), Settings::default());
-            let t0 = std::time::Instant::now();
-            let sol = solve_instance(&inst, &mut ws, &mut backend);
-            let solve_time_s = t0.elapsed().as_secs_f64();
-            let m = inst.params.horizon.segments;
-            let out = serde_json::json!({
-                "sigma": &sol.x[..3 * m],
-                "omega": sol.x[3 * m],
-                "objective": sol.objective,
-                "cost": sol.cost,
-                "parts": { "target": sol.parts.target, "formation": sol.parts.formation, "control": sol.parts.control },
-                "status": format!("{:?}", sol.report.outcome).to_lowercase(),
-                "iterations": sol.report.iterations,
-                "evaluations": sol.report.evaluations,
-                "solve_time_s": solve_time_s,
-            });
+            let out = solve_report(&Instance::load(&instance)?, Settings::default());
             println(&serde_json::to_string_pretty(&out).map_err(|e| Error::Run(e.to_string()))?)
         }
+    }
+}
+
+/// What `swarmbench solve` prints: one native solve of `inst` with `settings`, as JSON.
+fn solve_report(inst: &Instance, settings: Settings) -> serde_json::Value {
+    let mut ws = Workspace::for_instance(inst);
+    let mut backend = Native::new(inst.params.dim(), settings);
+    let t0 = std::time::Instant::now();
+    let sol = solve_instance(inst, &mut ws, &mut backend);
+    let solve_time_s = t0.elapsed().as_secs_f64();
+    let m = inst.params.horizon.segments;
+    serde_json::json!({
+        "sigma": &sol.x[..3 * m],
+        "omega": sol.x[3 * m],
+        "objective": sol.objective,
+        "cost": sol.cost,
+        "parts": { "target": sol.parts.target, "formation": sol.parts.formation, "control": sol.parts.control },
+        "status": sol.report.outcome.as_str(),
+        "iterations": sol.report.iterations,
+        "evaluations": sol.report.evaluations,
+        "solve_time_s": solve_time_s,
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn solve_prints_the_status_as_the_tables_spell_it() {
+        let file = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../planners/tests/data/paper_3uav_instances/step00000_uav0.json");
+        let inst = Instance::load(&file).unwrap();
+        let capped = solve_report(&inst, Settings { max_iterations: 1, ..Settings::default() });
+        assert_eq!(capped["status"], "max_iterations", "{capped}");
+        assert_eq!(capped["iterations"], 1);
+        let full = solve_report(&inst, Settings::default());
+        assert_eq!(full["status"], "converged", "{full}");
     }
 }

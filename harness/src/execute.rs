@@ -8,13 +8,13 @@
 use crate::error::{Error, Result};
 use crate::experiment::runs::RunSpec;
 use crate::experiment::Experiment;
+use crate::results::entry::{RunEntry, RunIdentity};
 use crate::results::manifest::{self, Manifest, RunInfo};
 use crate::results::output::write_results;
 use crate::results::shard::Shard;
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use rayon::prelude::*;
 use sim::metrics::Summary;
-use sim::records::RunRecord;
 use sim::registry;
 use sim::runner::{run, Observer, Quiet, RunOptions};
 use std::path::{Path, PathBuf};
@@ -109,21 +109,25 @@ fn run_one(
     ctx: &planners::BuildContext,
     dump: Option<(usize, PathBuf)>,
     record_predictions: bool,
-) -> Result<(RunRecord, f64)> {
+) -> Result<(RunEntry, f64)> {
     // The run's own folder for logs (an external planner's stderr), created by whoever writes one.
     let ctx = planners::BuildContext { run_dir: ctx.run_dir.as_ref().map(|d| d.join(format!("{}_{k}", spec.label))), ..ctx.clone() };
     let mut planner =
         registry::build(&spec.kind, &spec.scenario, &spec.params, &ctx).map_err(|e| Error::Run(format!("{}: {}", spec.label, e)))?.planner;
     let opts = RunOptions { seed: spec.seed, comm: spec.comm, record_predictions };
     let t0 = Instant::now();
-    let mut record = match dump {
+    let record = match dump {
         Some((every, dir)) => run(&spec.scenario, planner.as_mut(), &spec.label, &opts, &mut InstanceDump { every, dir })?,
         None => run(&spec.scenario, planner.as_mut(), &spec.label, &opts, &mut Quiet)?,
     };
-    record.sweep = spec.sweep.clone();
-    record.run_index = k;
-    record.peak_rss_bytes = crate::platform::rss::peak_rss_bytes();
-    Ok((record, t0.elapsed().as_secs_f64()))
+    let identity = RunIdentity { run: k, sweep: spec.sweep.clone(), peak_rss_bytes: crate::platform::rss::peak_rss_bytes() };
+    Ok((RunEntry { identity, record }, t0.elapsed().as_secs_f64()))
+}
+
+/// The indices of the runs of `exp` that a run with `shard` flies, in order (the order of
+/// [`Outcome::Ran`]'s summaries).
+pub fn selected_runs(exp: &Experiment, shard: Option<&Shard>) -> Vec<usize> {
+    (0..exp.runs.len()).filter(|k| shard.is_none_or(|s| s.contains(*k))).collect()
 }
 
 /// Runs every run of `exp` and writes `out/<name>/`.
@@ -134,8 +138,7 @@ pub fn execute(exp: &Experiment, opts: &ExecuteOptions) -> Result<Outcome> {
         Some(s) => opts.out.join(&exp.name).join(s.folder()),
         None => opts.out.join(&exp.name),
     };
-    let selected: Vec<(usize, &RunSpec)> =
-        exp.runs.iter().enumerate().filter(|(k, _)| opts.shard.as_ref().is_none_or(|s| s.contains(*k))).collect();
+    let selected: Vec<(usize, &RunSpec)> = selected_runs(exp, opts.shard.as_ref()).into_iter().map(|k| (k, &exp.runs[k])).collect();
     let fp = fingerprint(exp);
     // Names, --out, lock and writability are checked before any run starts; results go into
     // a staging folder that replaces `dir` as one unit (crate::results::staging).
@@ -152,7 +155,7 @@ pub fn execute(exp: &Experiment, opts: &ExecuteOptions) -> Result<Outcome> {
     };
     let done = Mutex::new(());
     let build_context = planners::BuildContext { run_dir: Some(stage.path().join("logs")), ..Experiment::build_context(&exp.file) };
-    let body = |(k, spec): (usize, &RunSpec)| -> Result<(RunRecord, f64)> {
+    let body = |(k, spec): (usize, &RunSpec)| -> Result<(RunEntry, f64)> {
         let r = run_one(k, spec, &build_context, dump(k, spec), exp.record_predictions);
         let _g = done.lock();
         progress.bar.inc(1);
@@ -166,15 +169,16 @@ pub fn execute(exp: &Experiment, opts: &ExecuteOptions) -> Result<Outcome> {
     } else {
         None
     };
-    let (results, isolation): (Vec<Result<(RunRecord, f64)>>, _) = match pool {
+    let (results, isolation): (Vec<Result<(RunEntry, f64)>>, _) = match pool {
         Some((pool, isolation)) => (pool.install(|| selected.par_iter().map(|(k, s)| body((*k, *s))).collect()), isolation),
         None => (selected.iter().map(|(k, s)| body((*k, *s))).collect(), crate::platform::cpu_pinning::Isolation::serial()),
     };
     progress.bar.finish_and_clear();
     let mut runs = Vec::with_capacity(results.len());
+    let mut identities = Vec::with_capacity(results.len());
     let mut infos = Vec::with_capacity(results.len());
     for ((_, spec), r) in selected.iter().zip(results) {
-        let (record, wall) = r?;
+        let (RunEntry { identity, record }, wall) = r?;
         infos.push(RunInfo {
             planner: spec.label.clone(),
             kind: spec.kind.clone(),
@@ -184,6 +188,7 @@ pub fn execute(exp: &Experiment, opts: &ExecuteOptions) -> Result<Outcome> {
             params: spec.resolved_params.clone(),
             failure: record.failure.clone(),
         });
+        identities.push(identity);
         runs.push(record);
     }
     let (git_revision, git_dirty) = manifest::git_revision();
@@ -208,20 +213,20 @@ pub fn execute(exp: &Experiment, opts: &ExecuteOptions) -> Result<Outcome> {
         parallel_runs: exp.parallel,
         isolation,
         load_average_at_start,
-        statistics: crate::stats::Settings::default(),
+        statistics: crate::results::stats::Settings::default(),
         runs: infos,
     };
     let scenarios: Vec<_> = selected.iter().map(|(_, r)| r.scenario.clone()).collect();
     let families: Vec<_> = selected.iter().map(|(_, r)| r.family.clone()).collect();
-    let summaries = write_results(stage.path(), &exp.name, &exp.description, &scenarios, &runs, &families)?;
-    crate::render::experiment_figures::write(stage.path(), exp, &scenarios, &runs, &summaries)?;
+    let summaries = write_results(stage.path(), &exp.name, &exp.description, &scenarios, &identities, &runs, &families)?;
+    crate::render::experiment_figures::write(stage.path(), exp, &scenarios, &identities, &runs, &summaries)?;
     if exp.family.is_some() {
-        let rows = crate::results::output::summary_rows(&summaries, &families);
+        let rows = crate::results::output::summary_rows(&identities, &summaries, &families);
         let sweep = exp.sweep.as_ref().map(|s| s.column());
-        crate::render::family_figures::write(stage.path(), &exp.name, &rows, sweep, &crate::stats::Settings::default())?;
+        crate::render::family_figures::write(stage.path(), &exp.name, &rows, sweep, &crate::results::stats::Settings::default())?;
     }
     if exp.export_trajectories {
-        crate::render::trajectory_export::write(&stage.path().join("export"), &scenarios, &runs)?;
+        crate::render::trajectory_export::write(&stage.path().join("export"), &scenarios, &identities, &runs)?;
     }
     stage.commit(&manifest)?;
     Ok(Outcome::Ran(summaries))

@@ -54,7 +54,7 @@ impl BackendKind {
                 let _ = ipopt;
                 Err(FieldError::new(
                     "backend",
-                    "\"ipopt\" is not available: this swarmbench was built without the `ipopt` cargo feature (use \"native\", or rebuild with default features)",
+                    "\"ipopt\" is not available: this swarmbench was built without the `ipopt` cargo feature (use \"native\" or \"open\", or rebuild with default features)",
                 ))
             }
             #[cfg(feature = "open")]
@@ -68,7 +68,7 @@ impl BackendKind {
                 let _ = open;
                 Err(FieldError::new(
                     "backend",
-                    "\"open\" is not available: this swarmbench was built without the `open` cargo feature (use \"native\", or rebuild with default features)",
+                    "\"open\" is not available: this swarmbench was built without the `open` cargo feature (use \"native\" or \"ipopt\", or rebuild with default features)",
                 ))
             }
         }

@@ -14,8 +14,8 @@
 //! (`ipopt::problem`) — is not compute time: a UAV's own computer would not wait for another
 //! run's solve. [`excluding_wait`] measures such a wait and every boundary here subtracts what
 //! its thread waited inside it. Without this, two Ipopt-backed runs of a parallel experiment
-//! (pinned to two CPUs) timed each other's solves: table2's `dnmpc_ipopt` read 2.8× (mean) and
-//! 4.2× (p99) its serial time, `luis_nlp` 2.1× and 1.9×. Waits on threads the planner spawns
+//! (pinned to two CPUs) would time each other's solves (docs/performance.md has the measured
+//! inflation). Waits on threads the planner spawns
 //! itself are not seen (none of the Ipopt-backed planners solves on its own threads).
 
 use crate::plan::Plan;

@@ -1,6 +1,6 @@
-//! The summary row of a run (definitions in ERRATA, "Metrics", and the README's column list).
+//! The metrics of a run (definitions in ERRATA, "Metrics"; the columns that hold them are
+//! `harness::results::columns`).
 
-use crate::cell::{Cell, Row};
 use crate::outcome::{classify, Outcome, OutcomeFacts};
 use crate::records::{RunRecord, StepRecord};
 use planners::neighbours::min_pair_distance;
@@ -9,11 +9,7 @@ use planners::{Scenario, UavState};
 /// Per-run metrics.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Summary {
-    /// Index of the run in the experiment's expansion.
-    pub run: usize,
     pub planner: String,
-    /// (column, value) of the swept parameter, written after `planner`.
-    pub sweep: Option<(String, Cell)>,
     pub scenario: String,
     pub n_uavs: usize,
     pub seed: u64,
@@ -60,8 +56,6 @@ pub struct Summary {
     pub solver_failures: usize,
     pub saturated_inputs: usize,
     pub mean_iterations: f64,
-    /// Peak resident set of the process (VmHWM, MiB) right after the run; NaN if unknown.
-    pub peak_rss_mib: f64,
     /// The scenario's `[plant]` kind: `double_integrator` or `quadrotor`.
     pub plant: String,
     /// Mean and max over steps and UAVs of the one-step plan-vs-flight error
@@ -154,9 +148,7 @@ pub fn summarize(run: &RunRecord, scenario: &Scenario) -> Summary {
     let tracking = crate::tracking::summary(run);
     let outcome = classify(&OutcomeFacts::of(run, min_sep, min_clear, scenario.safety.xi_pr));
     Summary {
-        run: run.run_index,
         planner: run.planner.clone(),
-        sweep: run.sweep.clone(),
         scenario: run.scenario.clone(),
         n_uavs: run.n_uavs,
         seed: run.seed,
@@ -190,7 +182,6 @@ pub fn summarize(run: &RunRecord, scenario: &Scenario) -> Summary {
         solver_failures: recs.iter().filter(|r| r.status.is_failure()).count(),
         saturated_inputs: recs.iter().filter(|r| r.input_saturated).count(),
         mean_iterations: mean(recs.iter().map(|r| r.iterations as f64)),
-        peak_rss_mib: run.peak_rss_bytes.map_or(f64::NAN, |b| b as f64 / (1024.0 * 1024.0)),
         plant: scenario.plant.kind().to_string(),
         tracking_error_mean_m: tracking.0,
         tracking_error_max_m: tracking.1,
@@ -206,107 +197,4 @@ fn final_obstacle_distances(run: &RunRecord, scenario: &Scenario) -> Vec<f64> {
         run.t_final_s,
     );
     run.final_states.iter().flat_map(|s| snaps.iter().map(move |o| planners::geometry::horizontal_distance(&s.p, &o.center))).collect()
-}
-
-impl Summary {
-    /// The summary row, in the documented column order.
-    pub fn row(&self) -> Row {
-        let f = |n: &str, x: f64| (n.to_string(), Cell::F64(x));
-        let i = |n: &str, x: usize| (n.to_string(), Cell::I64(x as i64));
-        let mut row: Row = vec![("planner".into(), Cell::Str(self.planner.clone()))];
-        row.extend(self.sweep.clone());
-        row.push(i("run", self.run));
-        row.extend([
-            ("scenario".into(), Cell::Str(self.scenario.clone())),
-            i("n_uavs", self.n_uavs),
-            i("seed", self.seed as usize),
-            ("reached".into(), Cell::Bool(self.reached)),
-            ("outcome".into(), Cell::Str(self.outcome.as_str().into())),
-            f("t_final_s", self.t_final_s),
-            i("steps", self.steps),
-            f("avg_trajectory_cost", self.avg_trajectory_cost),
-            f("avg_joint_plan_cost", self.avg_joint_plan_cost),
-            f("accumulated_trajectory_cost", self.accumulated_trajectory_cost),
-            f("avg_planar_trajectory_cost", self.avg_planar_trajectory_cost),
-            f("avg_step_time_s", self.avg_step_time_s),
-            f("median_step_time_s", self.median_step_time_s),
-            f("max_step_time_s", self.max_step_time_s),
-            f("p99_step_time_s", self.p99_step_time_s),
-            f("avg_solver_time_s", self.avg_solver_time_s),
-            f("median_solver_time_s", self.median_solver_time_s),
-            f("avg_step_wall_time_s", self.avg_step_wall_time_s),
-            f("p99_step_wall_time_s", self.p99_step_wall_time_s),
-            f("min_obstacle_distance", self.min_obstacle_distance),
-            f("min_obstacle_clearance", self.min_obstacle_clearance),
-            f("min_inter_uav_distance", self.min_inter_uav_distance),
-            f("rms_formation_error", self.rms_formation_error),
-            f("control_effort", self.control_effort),
-            f("j_tgt", self.j_tgt),
-            f("j_form", self.j_form),
-            f("j_ctrl", self.j_ctrl),
-            i("decision_vars", self.decision_vars),
-            i("constraints", self.constraints),
-            f("complexity", self.complexity),
-            i("solver_failures", self.solver_failures),
-            i("saturated_inputs", self.saturated_inputs),
-            f("mean_iterations", self.mean_iterations),
-            f("peak_rss_mib", self.peak_rss_mib),
-            ("plant".into(), Cell::Str(self.plant.clone())),
-            f("tracking_error_mean_m", self.tracking_error_mean_m),
-            f("tracking_error_max_m", self.tracking_error_max_m),
-            ("failure".into(), Cell::Str(self.failure.clone())),
-        ]);
-        row
-    }
-}
-
-/// The per-step rows of a run (one per UAV and step).
-pub fn step_rows(run: &RunRecord) -> Vec<Row> {
-    run.records
-        .iter()
-        .map(|r| {
-            let f = |n: &str, x: f64| (n.to_string(), Cell::F64(x));
-            let v3 = |n: &str, v: &planners::Vec3| -> [(String, Cell); 3] {
-                [f(&format!("{n}_x"), v.x), f(&format!("{n}_y"), v.y), f(&format!("{n}_z"), v.z)]
-            };
-            let mut row: Row = vec![("planner".into(), Cell::Str(run.planner.clone()))];
-            row.extend(run.sweep.clone());
-            row.push(("run".into(), Cell::I64(run.run_index as i64)));
-            row.extend([
-                ("seed".into(), Cell::I64(run.seed as i64)),
-                ("step".into(), Cell::I64(r.step as i64)),
-                f("time_s", r.time_s),
-                ("uav".into(), Cell::I64(r.uav as i64 + 1)),
-            ]);
-            row.extend(v3("p", &r.state.p));
-            row.extend(v3("v", &r.state.v));
-            row.extend(v3("a", &r.input));
-            row.extend([
-                ("input_saturated".into(), Cell::Bool(r.input_saturated)),
-                f("phi_c_rad", r.phi_c),
-                f("theta_c_rad", r.theta_c),
-                f("compute_time_s", r.compute_time_s),
-                ("joint_timing".into(), Cell::Bool(r.joint_timing)),
-                f("solver_time_s", r.solver_time_s),
-                f("step_wall_time_s", r.step_wall_time_s),
-                ("iterations".into(), Cell::I64(r.iterations as i64)),
-                ("status".into(), Cell::Str(r.status.as_str().into())),
-                f("objective", r.objective),
-                f("trajectory_cost", r.trajectory_cost),
-                f("joint_plan_cost", r.joint_plan_cost),
-                f("planar_trajectory_cost", r.planar_trajectory_cost),
-                f("j_tgt", r.parts.target),
-                f("j_form", r.parts.formation),
-                f("j_ctrl", r.parts.control),
-                f("min_obstacle_distance", r.min_obstacle_distance),
-                f("min_neighbour_distance", r.min_neighbour_distance),
-                ("obstacle_distances".into(), Cell::F64List(r.obstacle_distances.clone())),
-                ("neighbour_distances".into(), Cell::F64List(r.neighbour_distances.clone())),
-                ("pred_x".into(), Cell::F64List(r.prediction.iter().map(|p| p.x).collect())),
-                ("pred_y".into(), Cell::F64List(r.prediction.iter().map(|p| p.y).collect())),
-                ("pred_z".into(), Cell::F64List(r.prediction.iter().map(|p| p.z).collect())),
-            ]);
-            row
-        })
-        .collect()
 }

@@ -1,6 +1,6 @@
 //! The outcome of a run: one of `success`, `collision`, `timeout`, `solver_failure` (the
 //! `outcome` column), so that rates over many runs can be counted and compared
-//! (`harness::stats`). The other summary columns (`reached`, `solver_failures`,
+//! (`harness::results::stats`). The other summary columns (`reached`, `solver_failures`,
 //! `min_inter_uav_distance`, `min_obstacle_clearance`, `failure`) keep the details.
 //!
 //! Definitions, checked in this order (the first that holds is the outcome):

@@ -78,13 +78,6 @@ pub struct RunRecord {
     /// States after the last step.
     pub final_states: Vec<UavState>,
     pub complexity: Complexity,
-    /// (column, value) of the experiment's swept parameter, if any.
-    pub sweep: Option<(String, crate::cell::Cell)>,
-    /// Index of the run in the experiment's expansion (the `run` column; shards keep it).
-    pub run_index: usize,
-    /// The process's peak resident set (VmHWM) read right after the run; a high-water mark
-    /// of the whole process, so it covers earlier runs of the same process too.
-    pub peak_rss_bytes: Option<u64>,
     /// Why the run stopped early, if it failed (an external planner crashed, timed out, …):
     /// `records` then hold the steps flown before.
     pub failure: Option<String>,

@@ -169,9 +169,6 @@ pub fn run_with_plant(
         records,
         final_states: plant.true_states().to_vec(),
         complexity: planner.complexity(),
-        sweep: None,
-        run_index: 0,
-        peak_rss_bytes: None,
         failure,
     })
 }

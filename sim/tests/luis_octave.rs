@@ -17,7 +17,7 @@ use serde::Deserialize;
 use sim::runner::{run, Quiet, RunOptions};
 use std::path::{Path, PathBuf};
 
-/// The acceptance bound of issue 15: max position gap on the 0.2 s grid.
+/// The acceptance bound against the authors' code: max position gap on the 0.2 s grid.
 const MAX_GAP_M: f64 = 0.01;
 
 #[derive(Deserialize)]
@@ -212,8 +212,8 @@ fn each_departure_from_the_authors_shows_in_the_fixtures() {
         ("workspace_box = false", LuisQpParams { workspace_box: false, ..base }, 1),
         ("velocity_box = true (±1e3 m/s, never binding)", LuisQpParams { velocity_box: true, ..base }, 1),
         ("replan = every_step, Δ = h/5", LuisQpParams { replan: Replan::EveryStep, ..base }, 5),
-        ("time_consistent() (before issue 15)", before, 1),
-        ("time_consistent() (before issue 15), Δ = h/5", before, 5),
+        ("time_consistent()", before, 1),
+        ("time_consistent(), Δ = h/5", before, 5),
     ];
     let mut report = String::new();
     let mut worst_before: f64 = 0.0;
@@ -225,5 +225,5 @@ fn each_departure_from_the_authors_shows_in_the_fixtures() {
         }
     }
     write_report("luis_octave_departures.txt", &report);
-    assert!(worst_before > 10.0 * MAX_GAP_M, "the earlier configuration flies within {worst_before:.4} m of the authors\n{report}");
+    assert!(worst_before > 10.0 * MAX_GAP_M, "the time-consistent configuration flies within {worst_before:.4} m of the authors\n{report}");
 }

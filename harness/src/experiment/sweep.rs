@@ -1,6 +1,7 @@
 //! The `[sweep]` section: which parameter an experiment varies, as a typed [`Target`], and the
 //! values it takes (one run per value).
 
+use crate::columns::summary as S;
 use planners::error::read_file;
 use planners::{FieldError, InputError, Scenario};
 use serde::Deserialize;
@@ -54,7 +55,7 @@ impl Target {
     /// `scenario_file` when whole scenario files are swept (`scenario` holds their names).
     pub fn column(&self) -> &str {
         match self {
-            Self::ScenarioFile => "scenario_file",
+            Self::ScenarioFile => S::SCENARIO_FILE.name,
             Self::Scenario(p) | Self::Planner(p) | Self::Comm(p) | Self::Family(p) => p.rsplit('.').next().unwrap_or(p),
         }
     }
@@ -178,7 +179,7 @@ mod tests {
         assert_eq!(Target::parse("family.uavs").unwrap().column(), "uavs");
         assert_eq!(Target::parse("comm.delay_s").unwrap(), Target::Comm("delay_s".into()));
         assert_eq!(Target::parse("planner.update").unwrap(), Target::Planner("update".into()));
-        assert_eq!(Target::ScenarioFile.column(), "scenario_file");
+        assert_eq!(Target::ScenarioFile.column(), S::SCENARIO_FILE.name);
         for bad in ["planner", "weather.wind", "", "family"] {
             assert!(Target::parse(bad).unwrap_err().contains(&format!("got `{bad}`")), "{bad}");
         }

@@ -10,6 +10,7 @@ use crate::experiment::Experiment;
 use crate::render::figures::{
     compute_time, cost_and_formation, mismatch, trajectories_xy, write_run_figures, xy_series, MismatchRun, NamedSeries, SeriesPanel,
 };
+use crate::results::entry::RunIdentity;
 use crate::results::tables::fmt_num;
 use planners::Scenario;
 use sim::cell::Cell;
@@ -43,7 +44,7 @@ fn value_text(c: &Cell) -> String {
 }
 
 /// One line per planner of `metric` against the swept value, averaged over seeds.
-fn lines(summaries: &[Summary], metric: impl Fn(&Summary) -> f64) -> Vec<NamedSeries> {
+fn lines(identities: &[RunIdentity], summaries: &[Summary], metric: impl Fn(&Summary) -> f64) -> Vec<NamedSeries> {
     let mut labels: Vec<&str> = Vec::new();
     for s in summaries {
         if !labels.contains(&s.planner.as_str()) {
@@ -54,8 +55,8 @@ fn lines(summaries: &[Summary], metric: impl Fn(&Summary) -> f64) -> Vec<NamedSe
         .iter()
         .map(|l| {
             let mut pts: Vec<(f64, f64, usize)> = Vec::new();
-            for s in summaries.iter().filter(|s| s.planner == *l) {
-                let Some((_, Cell::F64(x))) = &s.sweep else { continue };
+            for (id, s) in identities.iter().zip(summaries).filter(|(_, s)| s.planner == *l) {
+                let Some((_, Cell::F64(x))) = &id.sweep else { continue };
                 match pts.iter_mut().find(|p| p.0 == *x) {
                     Some(p) => {
                         p.1 += metric(s);
@@ -70,7 +71,14 @@ fn lines(summaries: &[Summary], metric: impl Fn(&Summary) -> f64) -> Vec<NamedSe
 }
 
 /// Writes the experiment's figures into `dir`; returns the files.
-pub fn write(dir: &Path, exp: &Experiment, scenarios: &[Scenario], runs: &[RunRecord], summaries: &[Summary]) -> Result<Vec<PathBuf>> {
+pub fn write(
+    dir: &Path,
+    exp: &Experiment,
+    scenarios: &[Scenario],
+    identities: &[RunIdentity],
+    runs: &[RunRecord],
+    summaries: &[Summary],
+) -> Result<Vec<PathBuf>> {
     let Some(sweep) = &exp.sweep else {
         // A family flies many scenarios: the run figures show the first one's runs, on it.
         let (scenario, runs) = match (&exp.family, scenarios.first()) {
@@ -86,20 +94,20 @@ pub fn write(dir: &Path, exp: &Experiment, scenarios: &[Scenario], runs: &[RunRe
         return scaling(dir, exp, summaries);
     }
     let column = sweep.column();
-    let numeric = summaries.iter().all(|s| matches!(&s.sweep, Some((_, Cell::F64(_)))));
+    let numeric = identities.iter().all(|id| matches!(&id.sweep, Some((_, Cell::F64(_)))));
     if numeric {
         let mut panels = vec![
-            SeriesPanel { y_label: "average trajectory cost".into(), series: lines(summaries, |s| s.avg_trajectory_cost) },
+            SeriesPanel { y_label: "average trajectory cost".into(), series: lines(identities, summaries, |s| s.avg_trajectory_cost) },
             SeriesPanel {
                 y_label: "accumulated trajectory cost Σ J·Δ".into(),
-                series: lines(summaries, |s| s.accumulated_trajectory_cost),
+                series: lines(identities, summaries, |s| s.accumulated_trajectory_cost),
             },
-            SeriesPanel { y_label: "average computation time (s)".into(), series: lines(summaries, |s| s.avg_step_time_s) },
+            SeriesPanel { y_label: "mean compute time per UAV (s)".into(), series: lines(identities, summaries, |s| s.avg_step_time_s) },
         ];
         if column.starts_with("beta") {
             panels = vec![
-                SeriesPanel { y_label: "J_tgt (unweighted)".into(), series: lines(summaries, |s| s.j_tgt) },
-                SeriesPanel { y_label: "J_form (unweighted)".into(), series: lines(summaries, |s| s.j_form) },
+                SeriesPanel { y_label: "J_tgt (unweighted)".into(), series: lines(identities, summaries, |s| s.j_tgt) },
+                SeriesPanel { y_label: "J_form (unweighted)".into(), series: lines(identities, summaries, |s| s.j_form) },
             ];
         }
         out.extend(xy_series(
@@ -114,11 +122,12 @@ pub fn write(dir: &Path, exp: &Experiment, scenarios: &[Scenario], runs: &[RunRe
     let first_seed = runs.first().map(|r| r.seed).unwrap_or(0);
     let chosen: Vec<RunRecord> = {
         runs.iter()
-            .filter(|r| r.seed == first_seed)
+            .zip(identities)
+            .filter(|(r, _)| r.seed == first_seed)
             .take(OVERLAY)
-            .map(|r| {
+            .map(|(r, id)| {
                 let mut r = r.clone();
-                if let Some((c, v)) = &r.sweep {
+                if let Some((c, v)) = &id.sweep {
                     r.planner = format!("{} {c} = {}", r.planner, value_text(v));
                 }
                 r
@@ -173,7 +182,7 @@ fn scaling(dir: &Path, exp: &Experiment, summaries: &[Summary]) -> Result<Vec<Pa
     let named = |name: &str, f: &dyn Fn(&Summary) -> f64| NamedSeries { name: name.into(), points: pts(f) };
     let panels = [
         SeriesPanel {
-            y_label: "per-UAV solve time (s)".into(),
+            y_label: "per-UAV compute time (s)".into(),
             series: vec![
                 named("mean", &|s| s.avg_step_time_s),
                 named("median", &|s| s.median_step_time_s),

@@ -12,15 +12,17 @@
 //!   `random_transitions` swept over the swarm size, the success-rate curve of Luis &
 //!   Schoellig's evaluation).
 
+use crate::columns::summary as S;
 use crate::error::Result;
 use crate::render::figures::panel::Scale;
 use crate::render::figures::performance_profile::{self, ProfileInput};
 use crate::render::figures::{band_lines, box_plots, rate_bars, BandPanel, BandPoint, BandSeries, BoxGroup, BoxPanel, RateBar};
-use crate::stats::bootstrap::median_interval;
-use crate::stats::groups::{number, planners, text, value};
-use crate::stats::wilson::wilson_interval;
-use crate::stats::Settings;
+use crate::results::stats::bootstrap::median_interval;
+use crate::results::stats::groups::{number, planners, text, value};
+use crate::results::stats::wilson::wilson_interval;
+use crate::results::stats::Settings;
 use sim::cell::Row;
+use sim::outcome::Outcome;
 use std::path::{Path, PathBuf};
 
 /// A plotted summary column: its axis label (with unit) and scale.
@@ -37,26 +39,26 @@ const fn metric(column: &'static str, label: &'static str, scale: Scale, reached
 }
 
 const COSTS: &[Metric] = &[
-    metric("avg_trajectory_cost", "average trajectory cost (broadcasts seen)", Scale::Linear, false),
-    metric("avg_joint_plan_cost", "average trajectory cost (joint plan)", Scale::Linear, false),
-    metric("rms_formation_error", "RMS formation error (m)", Scale::Linear, false),
+    metric(S::AVG_TRAJECTORY_COST.name, "average trajectory cost (broadcasts seen)", Scale::Linear, false),
+    metric(S::AVG_JOINT_PLAN_COST.name, "average trajectory cost (joint plan)", Scale::Linear, false),
+    metric(S::RMS_FORMATION_ERROR.name, "RMS formation error (m)", Scale::Linear, false),
 ];
 const SEPARATIONS: &[Metric] = &[
-    metric("min_inter_uav_distance", "minimum inter-UAV distance (m)", Scale::Linear, false),
-    metric("min_obstacle_distance", "minimum distance to an obstacle axis (m)", Scale::Linear, false),
+    metric(S::MIN_INTER_UAV_DISTANCE.name, "minimum inter-UAV distance (m)", Scale::Linear, false),
+    metric(S::MIN_OBSTACLE_DISTANCE.name, "minimum distance to an obstacle axis (m)", Scale::Linear, false),
 ];
 const TIME: &[Metric] = &[
-    metric("median_step_time_s", "median compute time per UAV and step (s)", Scale::Log, false),
-    metric("t_final_s", "time to goal, runs that reached (s)", Scale::Linear, true),
+    metric(S::MEDIAN_STEP_TIME_S.name, "median compute time per UAV and step (s)", Scale::Log, false),
+    metric(S::T_FINAL_S.name, "time to goal, runs that reached (s)", Scale::Linear, true),
 ];
 
 /// Whether the run's outcome is `success`.
 fn succeeded(row: &Row) -> bool {
-    value(row, "outcome").map(text).as_deref() == Some("success")
+    value(row, S::OUTCOME.name).map(text).as_deref() == Some(Outcome::Success.as_str())
 }
 
 fn reached(row: &Row) -> bool {
-    value(row, "reached").map(text).as_deref() == Some("true")
+    value(row, S::REACHED.name).map(text).as_deref() == Some("true")
 }
 
 /// The metric's finite values over `rows`.
@@ -66,7 +68,7 @@ fn values<'a>(rows: impl Iterator<Item = &'a Row>, m: &Metric) -> Vec<f64> {
 
 fn of_planner<'a>(rows: &'a [Row], planner: &str) -> impl Iterator<Item = &'a Row> + use<'a> {
     let planner = planner.to_string();
-    rows.iter().filter(move |r| value(r, "planner").map(text).as_deref() == Some(planner.as_str()))
+    rows.iter().filter(move |r| value(r, S::PLANNER.name).map(text).as_deref() == Some(planner.as_str()))
 }
 
 /// The sweep value of a row as a number (NaN if it has none or it is not numeric).
@@ -78,7 +80,7 @@ fn sweep_x(row: &Row, column: &str) -> f64 {
 /// did not succeed counts as a failure (Dolan & Moré's r_M), so the profile's plateau is the
 /// planner's success rate.
 fn compute_profile(dir: &Path, title: &str, rows: &[Row], labels: &[String]) -> Result<Vec<PathBuf>> {
-    let key = |r: &Row| (value(r, "instance").map(text).unwrap_or_default(), value(r, "seed").map(text).unwrap_or_default());
+    let key = |r: &Row| (value(r, S::INSTANCE.name).map(text).unwrap_or_default(), value(r, S::SEED.name).map(text).unwrap_or_default());
     let mut keys: Vec<(String, String)> = rows.iter().map(key).collect();
     keys.sort();
     keys.dedup();
@@ -88,7 +90,7 @@ fn compute_profile(dir: &Path, title: &str, rows: &[Row], labels: &[String]) -> 
             label: l.clone(),
             values: keys
                 .iter()
-                .map(|k| of_planner(rows, l).find(|r| &key(r) == k).filter(|r| succeeded(r)).map(|r| number(r, "median_step_time_s")))
+                .map(|k| of_planner(rows, l).find(|r| &key(r) == k).filter(|r| succeeded(r)).map(|r| number(r, S::MEDIAN_STEP_TIME_S.name)))
                 .collect(),
         })
         .collect();
@@ -97,11 +99,11 @@ fn compute_profile(dir: &Path, title: &str, rows: &[Row], labels: &[String]) -> 
 
 /// Writes the family figures of `rows` into `dir` (nothing if the rows hold no family).
 pub fn write(dir: &Path, title: &str, rows: &[Row], sweep_column: Option<&str>, settings: &Settings) -> Result<Vec<PathBuf>> {
-    let family = rows.iter().find_map(|r| value(r, "family").map(text)).filter(|f| !f.is_empty());
+    let family = rows.iter().find_map(|r| value(r, S::FAMILY.name).map(text)).filter(|f| !f.is_empty());
     let Some(family) = family else { return Ok(Vec::new()) };
     let labels = planners(rows);
     let instances = {
-        let mut v: Vec<String> = rows.iter().filter_map(|r| value(r, "instance").map(text)).collect();
+        let mut v: Vec<String> = rows.iter().filter_map(|r| value(r, S::INSTANCE.name).map(text)).collect();
         v.sort();
         v.dedup();
         v.len()
@@ -121,7 +123,7 @@ pub fn write(dir: &Path, title: &str, rows: &[Row], sweep_column: Option<&str>, 
                         groups: labels.iter().map(|l| BoxGroup { label: l.clone(), values: values(of_planner(rows, l), m) }).collect(),
                     })
                     .collect();
-                out.extend(box_plots(&dir.join(name), &caption(what), "planner", &panels)?);
+                out.extend(box_plots(&dir.join(name), &caption(what), S::PLANNER.name, &panels)?);
             }
             let bars: Vec<RateBar> = labels
                 .iter()
@@ -137,7 +139,7 @@ pub fn write(dir: &Path, title: &str, rows: &[Row], sweep_column: Option<&str>, 
             out.extend(rate_bars(
                 &dir.join("family_success"),
                 &caption(&format!("success rate, Wilson {pct} % intervals")),
-                "planner",
+                S::PLANNER.name,
                 "success rate (%)",
                 &bars,
             )?);
@@ -220,15 +222,15 @@ mod tests {
 
     fn row(planner: &str, instance: i64, uavs: Option<f64>, outcome: &str, cost: f64) -> Row {
         let mut r: Row = vec![
-            ("planner".into(), Cell::Str(planner.into())),
-            ("family".into(), Cell::Str("paper_layouts".into())),
-            ("instance".into(), Cell::I64(instance)),
-            ("seed".into(), Cell::I64(0)),
-            ("outcome".into(), Cell::Str(outcome.into())),
-            ("reached".into(), Cell::Bool(outcome == "success")),
-            ("avg_trajectory_cost".into(), Cell::F64(cost)),
-            ("median_step_time_s".into(), Cell::F64(1e-5 * cost)),
-            ("t_final_s".into(), Cell::F64(20.0 + cost)),
+            (S::PLANNER.name.into(), Cell::Str(planner.into())),
+            (S::FAMILY.name.into(), Cell::Str("paper_layouts".into())),
+            (S::INSTANCE.name.into(), Cell::I64(instance)),
+            (S::SEED.name.into(), Cell::I64(0)),
+            (S::OUTCOME.name.into(), Cell::Str(outcome.into())),
+            (S::REACHED.name.into(), Cell::Bool(outcome == "success")),
+            (S::AVG_TRAJECTORY_COST.name.into(), Cell::F64(cost)),
+            (S::MEDIAN_STEP_TIME_S.name.into(), Cell::F64(1e-5 * cost)),
+            (S::T_FINAL_S.name.into(), Cell::F64(20.0 + cost)),
         ];
         if let Some(n) = uavs {
             r.push(("uavs".into(), Cell::F64(n)));
@@ -257,7 +259,7 @@ mod tests {
                 d.path(),
                 "t",
                 &[row("a", 0, None, "success", 1.0)].map(|mut r| {
-                    r.retain(|(c, _)| c != "family");
+                    r.retain(|(c, _)| c != S::FAMILY.name);
                     r
                 }),
                 None,

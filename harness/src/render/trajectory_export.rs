@@ -12,6 +12,7 @@
 
 use crate::error::{Error, Result};
 use crate::render::figures::file_safe;
+use crate::results::entry::RunIdentity;
 use crate::results::output::write_atomic;
 use planners::Scenario;
 use sim::export::crazyswarm::{self, ONBOARD_MAX_PIECES};
@@ -20,7 +21,7 @@ use sim::records::RunRecord;
 use std::path::{Path, PathBuf};
 
 /// Writes the files of every run into `dir`; returns them.
-pub fn write(dir: &Path, scenarios: &[Scenario], runs: &[RunRecord]) -> Result<Vec<PathBuf>> {
+pub fn write(dir: &Path, scenarios: &[Scenario], identities: &[RunIdentity], runs: &[RunRecord]) -> Result<Vec<PathBuf>> {
     let mut out = Vec::new();
     let mut index = String::from(
         "# Trajectories for a flight stack\n\nPlanned = the state each plan started from and its commanded input; flown = the \
@@ -30,7 +31,8 @@ pub fn write(dir: &Path, scenarios: &[Scenario], runs: &[RunRecord]) -> Result<V
     let repeated = |label: &str| runs.iter().filter(|r| r.planner == label).count() > 1;
     for (k, run) in runs.iter().enumerate() {
         let yaw = scenarios.get(k).or(scenarios.first()).map_or(0.0, |s| s.vehicle.yaw_rad);
-        let name = if repeated(&run.planner) { format!("{}_{}", file_safe(&run.planner), run.run_index) } else { file_safe(&run.planner) };
+        let name =
+            if repeated(&run.planner) { format!("{}_{}", file_safe(&run.planner), identities[k].run) } else { file_safe(&run.planner) };
         for uav in 0..run.n_uavs {
             for (kind, s) in [("planned", sim::export::run::planned(run, uav, yaw)), ("flown", sim::export::run::flown(run, uav, yaw))] {
                 if s.len() < 2 {
@@ -77,7 +79,8 @@ mod tests {
         let mut p = sim::registry::planner("dnmpc", &s, &toml::Table::new()).unwrap();
         let run = sim::runner::run(&s, p.as_mut(), "dnmpc", &Default::default(), &mut sim::runner::Quiet).unwrap();
         let dir = tempfile::tempdir().unwrap();
-        let files = write(dir.path(), std::slice::from_ref(&s), std::slice::from_ref(&run)).unwrap();
+        let id = RunIdentity { run: 0, sweep: None, peak_rss_bytes: None };
+        let files = write(dir.path(), std::slice::from_ref(&s), std::slice::from_ref(&id), std::slice::from_ref(&run)).unwrap();
         assert_eq!(files.len(), 3 * 2 * 2 + 1);
         let read = |f: &str| std::fs::read_to_string(dir.path().join(f)).unwrap();
         let planned = samples::read(&read("dnmpc_uav2_planned.csv")).unwrap();

@@ -6,6 +6,7 @@
 //! SLURM, `make test-slurm`) must reproduce an unsharded run exactly in every other column;
 //! any difference is a bug in sharding, merging or the determinism of a run.
 
+use crate::columns::summary as S;
 use crate::error::{Error, Result};
 use crate::results::tables::read_parquet;
 use polars::prelude::*;
@@ -19,15 +20,15 @@ pub const TABLES: &[&str] = &["summary.parquet", "steps.parquet"];
 /// Every other column must be identical.
 pub const TIMING_COLUMNS: &[&str] = &[
     // summary.parquet
-    "avg_step_time_s",
-    "median_step_time_s",
-    "max_step_time_s",
-    "p99_step_time_s",
-    "avg_solver_time_s",
-    "median_solver_time_s",
-    "avg_step_wall_time_s",
-    "p99_step_wall_time_s",
-    "peak_rss_mib",
+    S::AVG_STEP_TIME_S.name,
+    S::MEDIAN_STEP_TIME_S.name,
+    S::MAX_STEP_TIME_S.name,
+    S::P99_STEP_TIME_S.name,
+    S::AVG_SOLVER_TIME_S.name,
+    S::MEDIAN_SOLVER_TIME_S.name,
+    S::AVG_STEP_WALL_TIME_S.name,
+    S::P99_STEP_WALL_TIME_S.name,
+    S::PEAK_RSS_MIB.name,
     // steps.parquet
     "compute_time_s",
     "solver_time_s",
@@ -141,7 +142,7 @@ mod tests {
 
     fn frame(cost: &[f64], time: &[f64]) -> DataFrame {
         let n = cost.len();
-        df!("run" => (0..n as i64).collect::<Vec<_>>(), "avg_trajectory_cost" => cost, "avg_step_time_s" => time).unwrap()
+        df!(S::RUN.name => (0..n as i64).collect::<Vec<_>>(), S::AVG_TRAJECTORY_COST.name => cost, S::AVG_STEP_TIME_S.name => time).unwrap()
     }
 
     #[test]
@@ -158,7 +159,7 @@ mod tests {
         let c = compare_frames("t", &frame(&[1.0, 2.0], &[0.1, 0.2]), &frame(&[1.0], &[0.1]));
         assert!(c.differences.iter().any(|d| d.contains("2 rows against 1")), "{:?}", c.differences);
         let mut b = frame(&[1.0, 2.0], &[0.1, 0.2]);
-        let _ = b.drop_in_place("avg_trajectory_cost").unwrap();
+        let _ = b.drop_in_place(S::AVG_TRAJECTORY_COST.name).unwrap();
         let c = compare_frames("t", &frame(&[1.0, 2.0], &[0.1, 0.2]), &b);
         assert!(c.differences[0].contains("only in the first: [avg_trajectory_cost]"), "{:?}", c.differences);
     }

@@ -59,7 +59,7 @@ pub struct Manifest {
     pub load_average_at_start: Option<[f64; 3]>,
     /// Settings of outcomes.csv and paired.csv (intervals, bootstrap seed, Wilcoxon method,
     /// the outcome's collision tolerance).
-    pub statistics: crate::stats::Settings,
+    pub statistics: crate::results::stats::Settings,
     pub runs: Vec<RunInfo>,
 }
 

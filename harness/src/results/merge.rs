@@ -5,6 +5,7 @@
 //! but no figures; rerun unsharded (or `swarmbench report`) for those.
 
 use super::shard::Shard;
+use crate::columns::summary as S;
 use crate::error::{Error, Result};
 use crate::experiment::sweep::Target;
 use crate::results::output::{write_file, MARKDOWN_COLUMNS};
@@ -15,7 +16,7 @@ use std::path::{Path, PathBuf};
 
 /// Rows of `df` in `run` order.
 fn sorted_by_run(df: DataFrame) -> Result<DataFrame> {
-    let run = df.column("run")?.cast(&DataType::Int64)?;
+    let run = df.column(S::RUN.name)?.cast(&DataType::Int64)?;
     let runs = run.i64()?;
     let mut idx: Vec<IdxSize> = (0..df.height() as IdxSize).collect();
     idx.sort_by_key(|&k| (runs.get(k as usize).unwrap_or(i64::MAX), k));
@@ -135,7 +136,7 @@ pub fn merge(dirs: &[PathBuf], out: &Path) -> Result<usize> {
     let mut summary = sorted_by_run(vstack_all(summaries)?)?;
     let mut steps = sorted_by_run(vstack_all(steps)?)?;
     let runs = summary.height();
-    let run_col = summary.column("run")?.cast(&DataType::Int64)?;
+    let run_col = summary.column(S::RUN.name)?.cast(&DataType::Int64)?;
     let mut seen: Vec<i64> = run_col.i64()?.into_no_null_iter().collect();
     seen.dedup();
     if seen.len() != runs {
@@ -147,8 +148,8 @@ pub fn merge(dirs: &[PathBuf], out: &Path) -> Result<usize> {
     write_file(&dir.join("summary.parquet"), &parquet_bytes(&mut summary)?)?;
     write_file(&dir.join("steps.parquet"), &parquet_bytes(&mut steps)?)?;
     let mut md_columns = MARKDOWN_COLUMNS.to_vec();
-    if summary.column("instance").is_ok() {
-        md_columns.insert(1, "instance");
+    if summary.column(S::INSTANCE.name).is_ok() {
+        md_columns.insert(1, S::INSTANCE.name);
     }
     // The same outcome and paired tables as an unsharded run, from the merged rows.
     let sweep = manifests[0]["sweep_parameter"].as_str().and_then(|p| Target::parse(p).ok()).map(|t| t.column().to_string());

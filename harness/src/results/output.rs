@@ -4,12 +4,15 @@
 //! is written to a uniquely named temporary file and renamed into place ([`write_atomic`]).
 //! Each step counts as a file operation for fault injection ([`crate::platform::fault`]).
 
+use crate::columns::summary as S;
 use crate::error::{Error, Result};
 use crate::experiment::families::FamilyTag;
+use crate::results::entry::RunIdentity;
+use crate::results::rows::{step_rows, summary_row};
 use crate::results::tables::{csv_bytes, frame, markdown, parquet_bytes};
 use planners::Scenario;
 use sim::cell::Row;
-use sim::metrics::{step_rows, summarize, Summary};
+use sim::metrics::{summarize, Summary};
 use sim::records::RunRecord;
 use std::io::Write;
 use std::path::Path;
@@ -57,40 +60,41 @@ pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<()> {
 
 /// The summary columns shown in `summary.md` (all are in the CSV and Parquet files).
 pub const MARKDOWN_COLUMNS: &[&str] = &[
-    "planner",
-    "reached",
-    "outcome",
-    "t_final_s",
-    "avg_trajectory_cost",
-    "accumulated_trajectory_cost",
-    "median_step_time_s",
-    "p99_step_time_s",
-    "max_step_time_s",
-    "min_obstacle_distance",
-    "min_obstacle_clearance",
-    "min_inter_uav_distance",
-    "rms_formation_error",
-    "control_effort",
-    "decision_vars",
-    "complexity",
-    "solver_failures",
+    S::PLANNER.name,
+    S::REACHED.name,
+    S::OUTCOME.name,
+    S::T_FINAL_S.name,
+    S::AVG_TRAJECTORY_COST.name,
+    S::ACCUMULATED_TRAJECTORY_COST.name,
+    S::MEDIAN_STEP_TIME_S.name,
+    S::P99_STEP_TIME_S.name,
+    S::MAX_STEP_TIME_S.name,
+    S::MIN_OBSTACLE_DISTANCE.name,
+    S::MIN_OBSTACLE_CLEARANCE.name,
+    S::MIN_INTER_UAV_DISTANCE.name,
+    S::RMS_FORMATION_ERROR.name,
+    S::CONTROL_EFFORT.name,
+    S::DECISION_VARS.name,
+    S::COMPLEXITY.name,
+    S::SOLVER_FAILURES.name,
 ];
 
-/// Writes outcomes.csv and paired.csv ([`crate::stats`]) for an experiment's summary rows.
+/// Writes outcomes.csv and paired.csv ([`crate::results::stats`]) for an experiment's summary rows.
 /// A table without rows (paired.csv of a one-planner experiment) is written as its header.
 pub fn write_stats_tables(dir: &Path, summary: &[Row], sweep_column: Option<&str>) -> Result<()> {
-    let settings = crate::stats::Settings::default();
-    let layout = crate::stats::groups::Layout::of(summary, sweep_column);
-    let (outcomes, paired) = crate::stats::tables(summary, sweep_column, &settings);
+    let settings = crate::results::stats::Settings::default();
+    let layout = crate::results::stats::groups::Layout::of(summary, sweep_column);
+    let (outcomes, paired) = crate::results::stats::tables(summary, sweep_column, &settings);
     let header =
         |tail: &[&str]| layout.group_columns.iter().map(String::as_str).chain(tail.iter().copied()).collect::<Vec<_>>().join(",") + "\n";
-    let outcome_header = std::iter::once("planner")
+    let outcome_header = std::iter::once(S::PLANNER.name)
         .chain(layout.group_columns.iter().map(String::as_str))
-        .chain(crate::stats::outcomes::COLUMNS)
+        .chain(crate::results::stats::outcomes::COLUMNS)
         .collect::<Vec<_>>()
         .join(",")
         + "\n";
-    for (name, rows, empty) in [("outcomes.csv", outcomes, outcome_header), ("paired.csv", paired, header(&crate::stats::paired::COLUMNS))]
+    for (name, rows, empty) in
+        [("outcomes.csv", outcomes, outcome_header), ("paired.csv", paired, header(&crate::results::stats::paired::COLUMNS))]
     {
         let bytes = if rows.is_empty() { empty.into_bytes() } else { csv_bytes(&mut frame(&rows)?)? };
         write_file(&dir.join(name), &bytes)?;
@@ -107,8 +111,8 @@ fn tag(families: &[Option<FamilyTag>], k: usize, row: Row) -> Row {
 }
 
 /// The summary rows as summary.csv holds them: each run's row with its family columns.
-pub fn summary_rows(summaries: &[Summary], families: &[Option<FamilyTag>]) -> Vec<Row> {
-    summaries.iter().enumerate().map(|(k, s)| tag(families, k, s.row())).collect()
+pub fn summary_rows(identities: &[RunIdentity], summaries: &[Summary], families: &[Option<FamilyTag>]) -> Vec<Row> {
+    identities.iter().zip(summaries).enumerate().map(|(k, (id, s))| tag(families, k, summary_row(id, s))).collect()
 }
 
 /// Writes summary.{csv,parquet,md}, steps.parquet, outcomes.csv and paired.csv into `dir` (a
@@ -121,38 +125,44 @@ pub fn write_results(
     title: &str,
     description: &str,
     scenarios: &[Scenario],
+    identities: &[RunIdentity],
     runs: &[RunRecord],
     families: &[Option<FamilyTag>],
 ) -> Result<Vec<Summary>> {
     let summaries: Vec<Summary> = runs.iter().zip(scenarios).map(|(r, s)| summarize(r, s)).collect();
     let tagged = |k: usize, row: Row| tag(families, k, row);
-    let rows = summary_rows(&summaries, families);
+    let rows = summary_rows(identities, &summaries, families);
     let mut summary = frame(&rows)?;
-    let steps: Vec<Row> = runs.iter().enumerate().flat_map(|(k, r)| step_rows(r).into_iter().map(move |row| tagged(k, row))).collect();
+    let steps: Vec<Row> = identities
+        .iter()
+        .zip(runs)
+        .enumerate()
+        .flat_map(|(k, (id, r))| step_rows(id, r).into_iter().map(move |row| tagged(k, row)))
+        .collect();
     let mut steps_df = frame(&steps)?;
     write_file(&dir.join("summary.csv"), &csv_bytes(&mut summary)?)?;
     write_file(&dir.join("summary.parquet"), &parquet_bytes(&mut summary)?)?;
     write_file(&dir.join("steps.parquet"), &parquet_bytes(&mut steps_df)?)?;
-    let sweep_column = runs.first().and_then(|r| r.sweep.as_ref()).map(|(c, _)| c.as_str());
+    let sweep_column = identities.first().and_then(|r| r.sweep.as_ref()).map(|(c, _)| c.as_str());
     write_stats_tables(dir, &rows, sweep_column)?;
     let mut md_columns: Vec<&str> = MARKDOWN_COLUMNS.to_vec();
-    if let Some((col, _)) = runs.first().and_then(|r| r.sweep.as_ref()) {
+    if let Some((col, _)) = identities.first().and_then(|r| r.sweep.as_ref()) {
         md_columns.insert(1, col.as_str());
     }
     if families.iter().any(Option::is_some) {
-        md_columns.insert(1, "instance");
+        md_columns.insert(1, S::INSTANCE.name);
     }
     if runs.iter().any(|r| r.seed != runs[0].seed) {
-        md_columns.insert(1, "seed");
+        md_columns.insert(1, S::SEED.name);
     }
     if runs.iter().any(|r| r.n_uavs != runs[0].n_uavs) {
         // A scaling table: the swarm size and the whole-swarm cost of a step.
-        md_columns.insert(1, "n_uavs");
-        md_columns.extend(["avg_step_time_s", "avg_step_wall_time_s", "p99_step_wall_time_s", "peak_rss_mib"]);
+        md_columns.insert(1, S::N_UAVS.name);
+        md_columns.extend([S::AVG_STEP_TIME_S.name, S::AVG_STEP_WALL_TIME_S.name, S::P99_STEP_WALL_TIME_S.name, S::PEAK_RSS_MIB.name]);
     }
     let md = format!(
         "# {title}\n\n{description}\n\nScenario `{}`; generated by `swarmbench run` (see manifest.json). \
-         Columns are defined in the README (\"Summary columns\"); times are per-UAV solve wall times in seconds.\n\n{}",
+         Columns are defined in docs/columns.md; times are in seconds, `*_step_time_s` a UAV's compute time per step.\n\n{}",
         scenarios.first().map(|s| s.name.as_str()).unwrap_or(""),
         markdown(&rows, &md_columns)
     );

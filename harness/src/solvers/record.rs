@@ -14,19 +14,9 @@ use planners::solver::Outcome;
 use sim::cell::{Cell, Row};
 use std::path::Path;
 
-/// The statuses a row may carry; `converged` and `stagnated` count as a reported success.
-pub const STATUSES: [&str; 6] = ["converged", "max_iterations", "stalled", "stagnated", "non_finite", "failed"];
-
-/// A solver outcome as a status.
-pub fn status_of(o: Outcome) -> &'static str {
-    match o {
-        Outcome::Converged => "converged",
-        Outcome::MaxIterations => "max_iterations",
-        Outcome::Stalled => "stalled",
-        Outcome::Stagnated => "stagnated",
-        Outcome::NonFinite => "non_finite",
-        Outcome::Failed => "failed",
-    }
+/// The outcome a `status` cell names, if any ([`Outcome::as_str`]).
+fn outcome_of(status: &str) -> Option<Outcome> {
+    Outcome::ALL.into_iter().find(|o| o.as_str() == status)
 }
 
 /// One solve of one instance by one backend.
@@ -50,7 +40,7 @@ impl SolveRecord {
     /// finite objective. Whether the point is as good as the best is the comparison's test
     /// (`compare::Table::solved`).
     pub fn success(&self) -> bool {
-        matches!(self.status.as_str(), "converged" | "stagnated") && self.objective.is_finite()
+        outcome_of(&self.status).is_some_and(Outcome::met_tolerance) && self.objective.is_finite()
     }
 
     pub fn row(&self) -> Row {
@@ -79,8 +69,9 @@ pub fn read(path: &Path) -> Result<Vec<SolveRecord>> {
     let mut out = Vec::new();
     for r in f.records() {
         let status = r.str("status")?.to_string();
-        if !STATUSES.contains(&status.as_str()) {
-            return Err(bad(path, "status", format!("`{status}` is not one of {}", STATUSES.join(", "))));
+        if outcome_of(&status).is_none() {
+            let all: Vec<&str> = Outcome::ALL.iter().map(|o| o.as_str()).collect();
+            return Err(bad(path, "status", format!("`{status}` is not one of {}", all.join(", "))));
         }
         let backend = r.str("backend")?.to_string();
         super::config::check_label(&backend).map_err(|e| bad(path, "backend", e))?;

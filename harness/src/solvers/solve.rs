@@ -10,7 +10,7 @@
 use super::category::start_point;
 use super::config::Config;
 use super::instance_set::InstanceSet;
-use super::record::{status_of, SolveRecord};
+use super::record::SolveRecord;
 use crate::error::Result;
 use planners::cost::Need;
 use planners::nlp::objective::{evaluate, Workspace};
@@ -50,7 +50,7 @@ pub fn solve_all(set: &InstanceSet, config: &Config, mut progress: impl FnMut(us
             rows.push(SolveRecord {
                 instance: entry.id.clone(),
                 backend: v.label.clone(),
-                status: status_of(sol.report.outcome).into(),
+                status: sol.report.outcome.as_str().into(),
                 objective: sol.objective,
                 objective_start,
                 iterations: sol.report.iterations as i64,

@@ -172,9 +172,11 @@ impl Default for LuisQpParams {
 }
 
 impl LuisQpParams {
-    /// The configuration of swarmbench before issue 15 (time-consistent placement, only the
-    /// violating neighbours, ε ≥ −r_min with ρ_lin = 1e5 and one solve, a QP every Δ, hover
-    /// start, no workspace box, no abort checks; velocity box as the default).
+    /// A simplified variant that departs from the authors' code on purpose: time-consistent
+    /// placement, only the violating neighbours, ε ≥ −r_min with ρ_lin = 1e5 and one solve, a QP
+    /// every Δ, hover start, no workspace box, no abort checks; velocity box as the default. The
+    /// fidelity test (`sim/tests/luis_octave.rs`) checks that it flies measurably away from
+    /// the authors' flights.
     pub fn time_consistent() -> Self {
         Self {
             constraint_placement: Placement::TimeConsistent,

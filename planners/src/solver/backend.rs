@@ -1,5 +1,5 @@
-//! The solver-backend seam: one trait that the native solver and Ipopt both implement, so an
-//! NMPC planner can be run with `backend = "native"` or `backend = "ipopt"` on the same NLP
+//! The solver-backend seam: one trait that the native solver, Ipopt and OpEn implement, so an
+//! NMPC planner can be run with `backend = "native"`, `"ipopt"` or `"open"` on the same NLP
 //! (same objective code, same gradient).
 
 use super::log_scaled::{LogBuffers, LogScaled};
@@ -7,7 +7,7 @@ use super::projected_newton::{BoxProblem, ProjectedNewton, Report, Settings};
 
 /// Solves box-constrained NLPs.
 pub trait Backend: Send {
-    /// The name written in results (`native`, `ipopt`).
+    /// The name written in results (`native`, `ipopt`, `open`).
     fn name(&self) -> &'static str;
     /// Minimises `prob` from `x` (natural coordinates); `x` holds the result.
     fn solve(&mut self, prob: &mut dyn BoxProblem, x: &mut [f64]) -> Report;

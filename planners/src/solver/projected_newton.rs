@@ -88,6 +88,30 @@ pub enum Outcome {
     Failed,
 }
 
+impl Outcome {
+    /// Every outcome.
+    pub const ALL: [Outcome; 6] =
+        [Outcome::Converged, Outcome::MaxIterations, Outcome::Stalled, Outcome::Stagnated, Outcome::NonFinite, Outcome::Failed];
+
+    /// The outcome's name in results and command output (`status` of `solve` and of the
+    /// solver comparison's rows).
+    pub fn as_str(self) -> &'static str {
+        match self {
+            Self::Converged => "converged",
+            Self::MaxIterations => "max_iterations",
+            Self::Stalled => "stalled",
+            Self::Stagnated => "stagnated",
+            Self::NonFinite => "non_finite",
+            Self::Failed => "failed",
+        }
+    }
+
+    /// Whether a stopping tolerance was met: converged, or stagnated at a penalty's kink.
+    pub fn met_tolerance(self) -> bool {
+        matches!(self, Self::Converged | Self::Stagnated)
+    }
+}
+
 /// Result of one solve.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Report {
@@ -358,9 +382,9 @@ impl ProjectedNewton {
     /// Why not plain halving: the penalty terms make the objective piecewise — a velocity or
     /// distance penalty that is inactive at y contributes nothing to the curvature model, and
     /// with weight ω^(−α) ≈ 1e9 it rises like a wall once the step activates it. The Newton
-    /// step from the inactive side runs far into the wall, halving needs 7–30 trials to get
+    /// step from the inactive side runs far into the wall, halving needs many trials to get
     /// back in front of it, lands short of it, and the next iteration does the same again
-    /// (README, Performance: 80 % of all evaluations were such trials). So the first trial is
+    /// (such trials dominate the evaluations; docs/performance.md). So the first trial is
     /// the Newton arc point P(y + d); when it fails, the segment ψ(s) = f(y + s·Δ), s ∈ [0, 1],
     /// to it is modelled as the quadratic model plus a one-sided wall, ψ(s) ≈ q(s) +
     /// K·max(0, s − s_w)², whose two unknowns (K, s_w) follow from the trial's value and slope
@@ -373,12 +397,12 @@ impl ProjectedNewton {
     ///
     /// And when the full step is accepted with the objective falling faster than the model
     /// predicted (ρ ≥ 1.1: along ln ω the term δ·ω^β is exponential and the Newton step is
-    /// −1/β whatever the distance, so a cold start took ~40 iterations of one third each), the
-    /// doubled arc step is tried while it keeps improving.
+    /// −1/β whatever the distance, so a cold start would take dozens of iterations of one third
+    /// each), the doubled arc step is tried while it keeps improving.
     ///
-    /// On the 36 paper instances this took the mean evaluations per solve from 53.0 to 7.5
-    /// (iterations 8.3 → 3.1), every objective as good as before within 1e-11 relative
-    /// (`tests/native_objective_baseline.rs`).
+    /// `tests/native_objective_baseline.rs` holds every objective on the 36 paper instances to
+    /// its recorded baseline (within 1e-11 relative); the evaluation counts are in
+    /// docs/performance.md.
     fn line_search(&mut self, prob: &mut (impl BoxProblem + ?Sized)) -> (bool, u32) {
         let f = self.cur.f;
         let armijo = self.settings.armijo;

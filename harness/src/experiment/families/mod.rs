@@ -40,6 +40,7 @@ pub mod paper_layouts;
 pub mod perturbed;
 pub mod random_transitions;
 
+use crate::columns::summary as S;
 use planners::planner::parse_params;
 use planners::{FieldError, Scenario};
 use rand::seq::SliceRandom;
@@ -104,15 +105,15 @@ impl FamilyTag {
     pub fn cells(&self) -> [(String, sim::cell::Cell); 3] {
         use sim::cell::Cell;
         [
-            ("family".into(), Cell::Str(self.kind.clone())),
-            ("instance".into(), Cell::I64(self.instance as i64)),
-            ("rejected_draws".into(), Cell::I64(self.rejected_draws as i64)),
+            (S::FAMILY.name.into(), Cell::Str(self.kind.clone())),
+            (S::INSTANCE.name.into(), Cell::I64(self.instance as i64)),
+            (S::REJECTED_DRAWS.name.into(), Cell::I64(self.rejected_draws as i64)),
         ]
     }
 
     /// `row` with the three columns inserted before its `run` column.
     pub fn tag(&self, mut row: sim::cell::Row) -> sim::cell::Row {
-        let at = row.iter().position(|(n, _)| n == "run").unwrap_or(row.len().min(1));
+        let at = row.iter().position(|(n, _)| n == S::RUN.name).unwrap_or(row.len().min(1));
         row.splice(at..at, self.cells());
         row
     }

@@ -33,7 +33,7 @@ pub struct BoxStats {
     pub outliers: Vec<f64>,
 }
 
-pub use crate::stats::bootstrap::quantile;
+pub use crate::results::stats::bootstrap::quantile;
 
 impl BoxStats {
     /// The summary of the finite values among `values` (`None` if there are none; a run that

@@ -2,6 +2,7 @@
 //! sentence is computed from the experiment's summary table, none is written by hand.
 
 use super::data::{list, non_decreasing, non_increasing, yes, SummaryTable};
+use crate::columns::summary as S;
 use crate::results::tables::fmt_num;
 
 /// What the report says about one experiment.
@@ -107,54 +108,54 @@ fn first(t: &SummaryTable, col: &str) -> f64 {
 }
 
 fn all_reached(t: &SummaryTable) -> bool {
-    t.strs("reached").iter().all(|r| r == "true")
+    t.strs(S::REACHED.name).iter().all(|r| r == "true")
 }
 
 fn paper_3uav(t: &SummaryTable) -> Verdict {
     let g = |c| first(t, c);
     let comparison = row_table(&[
-        ("reached", t.strs("reached").first().cloned().unwrap_or_default(), "true".into()),
-        ("avg trajectory cost", fmt_num(g("avg_trajectory_cost")), "1.5411".into()),
-        ("min obstacle distance", fmt_num(g("min_obstacle_distance")), "0.5".into()),
-        ("min inter-UAV distance", fmt_num(g("min_inter_uav_distance")), "0.51".into()),
-        ("RMS formation error", fmt_num(g("rms_formation_error")), "0.2292".into()),
-        ("control effort", fmt_num(g("control_effort")), "1.27".into()),
-        ("per-UAV step time, mean (s)", fmt_num(g("avg_step_time_s")), "0.0441 (MATLAB)".into()),
+        (S::REACHED.name, t.strs(S::REACHED.name).first().cloned().unwrap_or_default(), "true".into()),
+        ("avg trajectory cost", fmt_num(g(S::AVG_TRAJECTORY_COST.name)), "1.5411".into()),
+        ("min obstacle distance", fmt_num(g(S::MIN_OBSTACLE_DISTANCE.name)), "0.5".into()),
+        ("min inter-UAV distance", fmt_num(g(S::MIN_INTER_UAV_DISTANCE.name)), "0.51".into()),
+        ("RMS formation error", fmt_num(g(S::RMS_FORMATION_ERROR.name)), "0.2292".into()),
+        ("control effort", fmt_num(g(S::CONTROL_EFFORT.name)), "1.27".into()),
+        ("per-UAV step time, mean (s)", fmt_num(g(S::AVG_STEP_TIME_S.name)), "0.0441 (MATLAB)".into()),
     ]);
     Verdict {
         paper: "Figs. 3–7: the swarm avoids all obstacles, keeps ξ_pr, reaches the targets in formation; min obstacle 0.5, min inter-UAV 0.51, RMS formation error 0.2292, control effort 1.27, average trajectory cost 1.5411.".into(),
         comparison,
         claims: vec![
-            holds(all_reached(t), |y| format!("All UAVs reach their targets: {} (t = {} s).", y, fmt_num(g("t_final_s"))))
-                .measured("t_final (s)", g("t_final_s")),
-            holds(g("min_inter_uav_distance") >= 0.35, |y| format!(
+            holds(all_reached(t), |y| format!("All UAVs reach their targets: {} (t = {} s).", y, fmt_num(g(S::T_FINAL_S.name))))
+                .measured("t_final (s)", g(S::T_FINAL_S.name)),
+            holds(g(S::MIN_INTER_UAV_DISTANCE.name) >= 0.35, |y| format!(
                 "Inter-UAV separation ≥ ξ_pr = 0.35 throughout: {} (min {}).",
                 y,
-                fmt_num(g("min_inter_uav_distance"))
+                fmt_num(g(S::MIN_INTER_UAV_DISTANCE.name))
             ))
-            .measured("min inter-UAV distance (m)", g("min_inter_uav_distance")),
-            holds(g("min_obstacle_distance") >= 0.5, |y| format!(
+            .measured("min inter-UAV distance (m)", g(S::MIN_INTER_UAV_DISTANCE.name)),
+            holds(g(S::MIN_OBSTACLE_DISTANCE.name) >= 0.5, |y| format!(
                 "Obstacle safety radius 0.5 kept: {} (min {}; the soft penalty lets UAVs graze it, ERRATA expects 0.47–0.49).",
                 y,
-                fmt_num(g("min_obstacle_distance"))
+                fmt_num(g(S::MIN_OBSTACLE_DISTANCE.name))
             ))
-            .measured("min obstacle distance (m)", g("min_obstacle_distance")),
-            holds((g("avg_trajectory_cost") / 1.5411 - 1.0).abs() <= 0.1, |y| format!(
+            .measured("min obstacle distance (m)", g(S::MIN_OBSTACLE_DISTANCE.name)),
+            holds((g(S::AVG_TRAJECTORY_COST.name) / 1.5411 - 1.0).abs() <= 0.1, |y| format!(
                 "Average trajectory cost within 10 % of the paper's 1.5411: {} ({}, {:+.1} %).",
                 y,
-                fmt_num(g("avg_trajectory_cost")),
-                100.0 * (g("avg_trajectory_cost") / 1.5411 - 1.0)
+                fmt_num(g(S::AVG_TRAJECTORY_COST.name)),
+                100.0 * (g(S::AVG_TRAJECTORY_COST.name) / 1.5411 - 1.0)
             ))
-            .measured("cost ÷ 1.5411", g("avg_trajectory_cost") / 1.5411),
+            .measured("cost ÷ 1.5411", g(S::AVG_TRAJECTORY_COST.name) / 1.5411),
         ],
     }
 }
 
 fn sweep_m(t: &SummaryTable) -> Verdict {
     let m = t.f64s("segments");
-    let avg = t.f64s("avg_trajectory_cost");
-    let acc = t.f64s("accumulated_trajectory_cost");
-    let time = t.f64s("avg_step_time_s");
+    let avg = t.f64s(S::AVG_TRAJECTORY_COST.name);
+    let acc = t.f64s(S::ACCUMULATED_TRAJECTORY_COST.name);
+    let time = t.f64s(S::AVG_STEP_TIME_S.name);
     // Saturation: the improvement from M = 4 on is under a third of the improvement before it.
     let (saturates, improvement_after) = if acc.len() >= 4 {
         let k = m.iter().position(|x| *x >= 4.0).unwrap_or(2);
@@ -185,8 +186,8 @@ fn sweep_m(t: &SummaryTable) -> Verdict {
 
 fn sweep_beta2(t: &SummaryTable) -> Verdict {
     let b = t.f64s("beta2");
-    let jf = t.f64s("j_form");
-    let jt = t.f64s("j_tgt");
+    let jf = t.f64s(S::J_FORM.name);
+    let jt = t.f64s(S::J_TGT.name);
     Verdict {
         paper: "Fig. 9: with β1 = 0.3, β3 = 0.01, raising β2 lowers the formation cost J_form and raises the target-reaching cost J_tgt."
             .into(),
@@ -202,21 +203,21 @@ fn sweep_beta2(t: &SummaryTable) -> Verdict {
 
 fn by_sweep(t: &SummaryTable, col: &str) -> Vec<(String, f64)> {
     let keys = t.strs(col);
-    let v = t.f64s("avg_trajectory_cost");
+    let v = t.f64s(S::AVG_TRAJECTORY_COST.name);
     keys.into_iter().zip(v).collect()
 }
 
 fn disturbance(t: &SummaryTable) -> Verdict {
     let runs = by_sweep(t, "disturbance");
     let base = runs.iter().find(|(k, _)| k == "none").map(|(_, v)| *v).unwrap_or(f64::NAN);
-    let rms = t.f64s("rms_formation_error");
+    let rms = t.f64s(S::RMS_FORMATION_ERROR.name);
     let worst = runs.iter().map(|(_, v)| ((v / base) - 1.0).abs()).fold(0.0, f64::max);
     Verdict {
         paper: "Fig. 10: under sinusoidal (amplitude 1e-2) and Gaussian (variance 1e-6, ±3e-5) disturbances the trajectory costs still decrease and the formation errors converge close to zero.".into(),
         comparison: String::new(),
         claims: vec![
             holds(all_reached(t), |y| format!("Every disturbed run reaches the targets: {}.", y))
-                .measured("min inter-UAV distance (m)", t.f64s("min_inter_uav_distance").into_iter().fold(f64::INFINITY, f64::min)),
+                .measured("min inter-UAV distance (m)", t.f64s(S::MIN_INTER_UAV_DISTANCE.name).into_iter().fold(f64::INFINITY, f64::min)),
             holds(worst <= 0.05, |y| format!(
                 "Average trajectory cost within 5 % of the undisturbed run: {} (largest change {:.2} %; {}).",
                 y,
@@ -230,7 +231,7 @@ fn disturbance(t: &SummaryTable) -> Verdict {
 }
 
 fn moving_obstacle(t: &SummaryTable) -> Verdict {
-    let c = first(t, "min_obstacle_clearance");
+    let c = first(t, S::MIN_OBSTACLE_CLEARANCE.name);
     Verdict {
         paper: "Fig. 11: with a 0.15 m obstacle moving back and forth along x at 0.5 m/s, the swarm still avoids every obstacle and reaches the targets.".into(),
         comparison: String::new(),
@@ -241,23 +242,23 @@ fn moving_obstacle(t: &SummaryTable) -> Verdict {
                 y,
                 fmt_num(c)
             )),
-            holds(first(t, "min_inter_uav_distance") >= 0.35, |y| format!("Inter-UAV separation ≥ ξ_pr: {} (min {}).", y, fmt_num(first(t, "min_inter_uav_distance")))),
+            holds(first(t, S::MIN_INTER_UAV_DISTANCE.name) >= 0.35, |y| format!("Inter-UAV separation ≥ ξ_pr: {} (min {}).", y, fmt_num(first(t, S::MIN_INTER_UAV_DISTANCE.name)))),
         ],
     }
 }
 
 fn comm_delay(t: &SummaryTable) -> Verdict {
     let d = t.f64s("delay_s");
-    let c = t.f64s("avg_trajectory_cost");
-    let tf = t.f64s("t_final_s");
+    let c = t.f64s(S::AVG_TRAJECTORY_COST.name);
+    let tf = t.f64s(S::T_FINAL_S.name);
     let i10 = d.iter().position(|x| (x - 0.010).abs() < 1e-9);
     let longer = i10.map(|i| tf[i] > tf[0]).unwrap_or(false);
     Verdict {
         paper: "Figs. 13–14: with delays the UAVs still keep the constraints and reach the targets; the manoeuvre takes longer (10 ms delay) and the average trajectory cost grows with d_c.".into(),
         comparison: String::new(),
         claims: vec![
-            holds(all_reached(t) && t.f64s("min_inter_uav_distance").iter().all(|x| *x >= 0.35), |y| format!("All delayed runs reach the targets within ξ_pr: {}.", y))
-                .measured("min inter-UAV distance over the delays (m)", t.f64s("min_inter_uav_distance").into_iter().fold(f64::INFINITY, f64::min)),
+            holds(all_reached(t) && t.f64s(S::MIN_INTER_UAV_DISTANCE.name).iter().all(|x| *x >= 0.35), |y| format!("All delayed runs reach the targets within ξ_pr: {}.", y))
+                .measured("min inter-UAV distance over the delays (m)", t.f64s(S::MIN_INTER_UAV_DISTANCE.name).into_iter().fold(f64::INFINITY, f64::min)),
             holds(longer, |y| format!("The 10 ms run takes longer than the delay-free one: {} ({} s vs {} s).", y, i10.map(|i| fmt_num(tf[i])).unwrap_or_default(), fmt_num(tf[0])))
                 .measured("t_final at 10 ms ÷ delay-free", i10.map_or(f64::NAN, |i| tf[i] / tf[0])),
             holds(non_decreasing(&c, 0.0), |y| format!("Average trajectory cost grows with d_c: {} (d_c = {} s → {}).", y, list(&d), list(&c)))
@@ -267,8 +268,8 @@ fn comm_delay(t: &SummaryTable) -> Verdict {
 }
 
 fn five_uav_line(t: &SummaryTable, three: Option<&SummaryTable>) -> Verdict {
-    let five = first(t, "avg_step_time_s");
-    let three_t = three.map(|s| first(s, "avg_step_time_s")).unwrap_or(f64::NAN);
+    let five = first(t, S::AVG_STEP_TIME_S.name);
+    let three_t = three.map(|s| first(s, S::AVG_STEP_TIME_S.name)).unwrap_or(f64::NAN);
     Verdict {
         paper: "Fig. 15: five UAVs reach a line formation; the average single-step time per UAV is 0.0385 s, not above the three-UAV case (0.0441 s).".into(),
         comparison: row_table(&[
@@ -276,7 +277,7 @@ fn five_uav_line(t: &SummaryTable, three: Option<&SummaryTable>) -> Verdict {
             ("per-UAV step time, 3 UAVs (s)", fmt_num(three_t), "0.0441".into()),
         ]),
         claims: vec![
-            holds(all_reached(t), |y| format!("All five UAVs reach the line formation: {} (t = {} s, min separation {}).", y, fmt_num(first(t, "t_final_s")), fmt_num(first(t, "min_inter_uav_distance")))),
+            holds(all_reached(t), |y| format!("All five UAVs reach the line formation: {} (t = {} s, min separation {}).", y, fmt_num(first(t, S::T_FINAL_S.name)), fmt_num(first(t, S::MIN_INTER_UAV_DISTANCE.name)))),
             holds(five / three_t <= 2.0, |y| format!(
                 "Per-UAV step time for five UAVs within 2× of three UAVs: {} (ratio {:.2}; the paper's is 0.87).",
                 y,
@@ -288,7 +289,7 @@ fn five_uav_line(t: &SummaryTable, three: Option<&SummaryTable>) -> Verdict {
 
 fn packet_loss(t: &SummaryTable) -> Verdict {
     let p = t.f64s("loss_probability");
-    let c = t.f64s("avg_trajectory_cost");
+    let c = t.f64s(S::AVG_TRAJECTORY_COST.name);
     Verdict {
         paper: "Beyond the paper (its stated future work): broadcasts lost with probability p.".into(),
         comparison: String::new(),
@@ -296,7 +297,7 @@ fn packet_loss(t: &SummaryTable) -> Verdict {
             holds(all_reached(t), |y| format!("Every run (all seeds) reaches the targets: {}.", y)),
             note(format!(
                 "Min inter-UAV distance over all runs: {}.",
-                fmt_num(t.f64s("min_inter_uav_distance").into_iter().fold(f64::INFINITY, f64::min))
+                fmt_num(t.f64s(S::MIN_INTER_UAV_DISTANCE.name).into_iter().fold(f64::INFINITY, f64::min))
             )),
             note(format!("Average trajectory cost per run (p = {}): {}.", list(&p), list(&c))),
         ],
@@ -309,13 +310,13 @@ fn table2(t: &SummaryTable) -> Verdict {
         ("cnmpc", 1.4926, 0.3761, "(12M + 3(N_obs + 3))^3"),
         ("luis_nlp", 1.2198, 0.4470, "(15N + 4N_nbr)^3"),
     ];
-    let dn_cost = t.value("dnmpc", "avg_trajectory_cost").unwrap_or(f64::NAN);
-    let dn_time = t.value("dnmpc", "avg_step_time_s").unwrap_or(f64::NAN);
+    let dn_cost = t.value("dnmpc", S::AVG_TRAJECTORY_COST.name).unwrap_or(f64::NAN);
+    let dn_time = t.value("dnmpc", S::AVG_STEP_TIME_S.name).unwrap_or(f64::NAN);
     let mut s = String::from("| planner | avg trajectory cost | ratio to DNMPC | paper | avg computation time (s) | ratio to DNMPC | paper (s) | complexity | paper's expression |\n|---|---|---|---|---|---|---|---|---|\n");
-    for label in t.strs("planner") {
-        let cost = t.value(&label, "avg_trajectory_cost").unwrap_or(f64::NAN);
-        let time = t.value(&label, "avg_step_time_s").unwrap_or(f64::NAN);
-        let cx = t.value(&label, "complexity").unwrap_or(f64::NAN);
+    for label in t.strs(S::PLANNER.name) {
+        let cost = t.value(&label, S::AVG_TRAJECTORY_COST.name).unwrap_or(f64::NAN);
+        let time = t.value(&label, S::AVG_STEP_TIME_S.name).unwrap_or(f64::NAN);
+        let cx = t.value(&label, S::COMPLEXITY.name).unwrap_or(f64::NAN);
         let p = paper.iter().find(|p| p.0 == label);
         s += &format!(
             "| {label} | {} | {:.3} | {} | {} | {:.1} | {} | {} | {} |\n",
@@ -329,11 +330,13 @@ fn table2(t: &SummaryTable) -> Verdict {
             p.map(|p| p.3).unwrap_or("–"),
         );
     }
-    let speedup = |l: &str| t.value(l, "avg_step_time_s").unwrap_or(f64::NAN) / dn_time;
-    let cn_cost = t.value("cnmpc", "avg_trajectory_cost").unwrap_or(f64::NAN);
-    let luis_cost = t.value("luis_nlp", "avg_trajectory_cost").unwrap_or(f64::NAN);
-    let (cn_joint, dn_joint) =
-        (t.value("cnmpc", "avg_joint_plan_cost").unwrap_or(f64::NAN), t.value("dnmpc", "avg_joint_plan_cost").unwrap_or(f64::NAN));
+    let speedup = |l: &str| t.value(l, S::AVG_STEP_TIME_S.name).unwrap_or(f64::NAN) / dn_time;
+    let cn_cost = t.value("cnmpc", S::AVG_TRAJECTORY_COST.name).unwrap_or(f64::NAN);
+    let luis_cost = t.value("luis_nlp", S::AVG_TRAJECTORY_COST.name).unwrap_or(f64::NAN);
+    let (cn_joint, dn_joint) = (
+        t.value("cnmpc", S::AVG_JOINT_PLAN_COST.name).unwrap_or(f64::NAN),
+        t.value("dnmpc", S::AVG_JOINT_PLAN_COST.name).unwrap_or(f64::NAN),
+    );
     Verdict {
         paper: "Table 2: DNMPC 1.5411 / 0.0441 s, CNMPC 1.4926 / 0.3761 s, NMPC [22] 1.2198 / 0.4470 s (average trajectory cost / average computation time).".into(),
         comparison: s,
@@ -358,7 +361,7 @@ fn table2(t: &SummaryTable) -> Verdict {
             )))
             .measured("luis_nlp cost ÷ the lower of CNMPC, DNMPC", luis_cost / cn_cost.min(dn_cost)),
             holds(all_reached(t), |y| format!("Every planner reaches the targets: {}.", y))
-                .measured("share of planners reaching", t.strs("reached").iter().filter(|r| *r == "true").count() as f64 / t.height().max(1) as f64),
+                .measured("share of planners reaching", t.strs(S::REACHED.name).iter().filter(|r| *r == "true").count() as f64 / t.height().max(1) as f64),
         ],
     }
 }
@@ -367,30 +370,30 @@ fn hybrid_astar(t: &SummaryTable) -> Verdict {
     let g = |l: &str, c: &str| t.value(l, c).unwrap_or(f64::NAN);
     let comparison = format!(
         "| planner | mean single-step time (s) | paper (s) | planar trajectory cost | paper |\n|---|---|---|---|---|\n| hybrid_astar | {} | 0.02077 | {} | 2.7984 |\n| dnmpc | {} | 0.04556 | {} | 1.5385 |\n",
-        fmt_num(g("hybrid_astar", "avg_step_time_s")),
-        fmt_num(g("hybrid_astar", "avg_planar_trajectory_cost")),
-        fmt_num(g("dnmpc", "avg_step_time_s")),
-        fmt_num(g("dnmpc", "avg_planar_trajectory_cost")),
+        fmt_num(g("hybrid_astar", S::AVG_STEP_TIME_S.name)),
+        fmt_num(g("hybrid_astar", S::AVG_PLANAR_TRAJECTORY_COST.name)),
+        fmt_num(g("dnmpc", S::AVG_STEP_TIME_S.name)),
+        fmt_num(g("dnmpc", S::AVG_PLANAR_TRAJECTORY_COST.name)),
     );
     Verdict {
         paper: "Fig. 12: in the horizontal plane Hybrid A* is faster per step (0.02077 s vs 0.04556 s) but DNMPC's trajectory is cheaper (planar cost 1.5385 vs 2.7984); both are collision-free.".into(),
         comparison,
         claims: vec![
-            holds(g("hybrid_astar", "avg_step_time_s") < g("dnmpc", "avg_step_time_s"), |y| format!(
+            holds(g("hybrid_astar", S::AVG_STEP_TIME_S.name) < g("dnmpc", S::AVG_STEP_TIME_S.name), |y| format!(
                 "Hybrid A* faster per step than DNMPC: {} ({} s vs {} s).",
                 y,
-                fmt_num(g("hybrid_astar", "avg_step_time_s")),
-                fmt_num(g("dnmpc", "avg_step_time_s"))
+                fmt_num(g("hybrid_astar", S::AVG_STEP_TIME_S.name)),
+                fmt_num(g("dnmpc", S::AVG_STEP_TIME_S.name))
             ))
-            .measured("Hybrid A* ÷ DNMPC mean step time", g("hybrid_astar", "avg_step_time_s") / g("dnmpc", "avg_step_time_s")),
-            holds(g("dnmpc", "avg_planar_trajectory_cost") < g("hybrid_astar", "avg_planar_trajectory_cost"), |y| format!(
+            .measured("Hybrid A* ÷ DNMPC mean step time", g("hybrid_astar", S::AVG_STEP_TIME_S.name) / g("dnmpc", S::AVG_STEP_TIME_S.name)),
+            holds(g("dnmpc", S::AVG_PLANAR_TRAJECTORY_COST.name) < g("hybrid_astar", S::AVG_PLANAR_TRAJECTORY_COST.name), |y| format!(
                 "DNMPC's planar trajectory cost lower: {} ({} vs {}).",
                 y,
-                fmt_num(g("dnmpc", "avg_planar_trajectory_cost")),
-                fmt_num(g("hybrid_astar", "avg_planar_trajectory_cost"))
+                fmt_num(g("dnmpc", S::AVG_PLANAR_TRAJECTORY_COST.name)),
+                fmt_num(g("hybrid_astar", S::AVG_PLANAR_TRAJECTORY_COST.name))
             ))
-            .measured("DNMPC ÷ Hybrid A* planar cost", g("dnmpc", "avg_planar_trajectory_cost") / g("hybrid_astar", "avg_planar_trajectory_cost")),
-            holds(["dnmpc", "hybrid_astar"].iter().all(|l| g(l, "min_obstacle_distance") >= 0.47 && g(l, "min_inter_uav_distance") >= 0.35), |y| format!(
+            .measured("DNMPC ÷ Hybrid A* planar cost", g("dnmpc", S::AVG_PLANAR_TRAJECTORY_COST.name) / g("hybrid_astar", S::AVG_PLANAR_TRAJECTORY_COST.name)),
+            holds(["dnmpc", "hybrid_astar"].iter().all(|l| g(l, S::MIN_OBSTACLE_DISTANCE.name) >= 0.47 && g(l, S::MIN_INTER_UAV_DISTANCE.name) >= 0.35), |y| format!(
                 "Both collision-free (obstacle radius 0.5 − 0.03, ξ_pr): {}.",
                 y
             )),
@@ -399,14 +402,14 @@ fn hybrid_astar(t: &SummaryTable) -> Verdict {
 }
 
 fn scaling(t: &SummaryTable) -> Verdict {
-    let n = t.f64s("n_uavs");
+    let n = t.f64s(S::N_UAVS.name);
     let at = |col: &str, k: f64| n.iter().position(|x| *x == k).map(|i| t.f64s(col)[i]).unwrap_or(f64::NAN);
     let spread = |col: &str| {
         let v: Vec<f64> = t.f64s(col).into_iter().filter(|x| x.is_finite()).collect();
         v.iter().copied().fold(f64::NEG_INFINITY, f64::max) / v.iter().copied().fold(f64::INFINITY, f64::min)
     };
-    let s100 = at("avg_step_wall_time_s", 100.0);
-    let s1000 = at("avg_step_wall_time_s", 1000.0);
+    let s100 = at(S::AVG_STEP_WALL_TIME_S.name, 100.0);
+    let s1000 = at(S::AVG_STEP_WALL_TIME_S.name, 1000.0);
     Verdict {
         paper: "Beyond the paper, which argues that DNMPC's per-UAV cost does not grow with the swarm (0.0385 s for five UAVs vs 0.0441 s for three). Targets on this 2-core machine: whole-swarm step ≤ 20 ms for 100 UAVs and ≤ 200 ms for 1000, per-UAV time flat within 2× from 3 to 1000.".into(),
         comparison: String::new(),
@@ -415,19 +418,19 @@ fn scaling(t: &SummaryTable) -> Verdict {
             holds(s1000 <= 0.200, |y| format!("Whole-swarm step ≤ 200 ms for 1000 UAVs: {} (mean {} s).", y, fmt_num(s1000))),
             note(format!(
                 "Per-UAV solve time flat within 2× from n = 3 to 1000: mean {} (max/min {:.2}), median {} (max/min {:.2}).",
-                yes(spread("avg_step_time_s") <= 2.0),
-                spread("avg_step_time_s"),
-                yes(spread("median_step_time_s") <= 2.0),
-                spread("median_step_time_s")
+                yes(spread(S::AVG_STEP_TIME_S.name) <= 2.0),
+                spread(S::AVG_STEP_TIME_S.name),
+                yes(spread(S::MEDIAN_STEP_TIME_S.name) <= 2.0),
+                spread(S::MEDIAN_STEP_TIME_S.name)
             )),
-            holds(t.f64s("min_inter_uav_distance").iter().all(|d| *d >= 0.35), |y| format!(
+            holds(t.f64s(S::MIN_INTER_UAV_DISTANCE.name).iter().all(|d| *d >= 0.35), |y| format!(
                 "Separation kept in every run: {} (min {}); runs reaching their goals within the time cap: {} of {}.",
                 y,
-                fmt_num(t.f64s("min_inter_uav_distance").into_iter().fold(f64::INFINITY, f64::min)),
-                t.strs("reached").iter().filter(|r| *r == "true").count(),
+                fmt_num(t.f64s(S::MIN_INTER_UAV_DISTANCE.name).into_iter().fold(f64::INFINITY, f64::min)),
+                t.strs(S::REACHED.name).iter().filter(|r| *r == "true").count(),
                 t.height()
             )),
-            note(format!("Peak RSS (process high-water mark, MiB) per n = {}: {}.", list(&n), list(&t.f64s("peak_rss_mib")))),
+            note(format!("Peak RSS (process high-water mark, MiB) per n = {}: {}.", list(&n), list(&t.f64s(S::PEAK_RSS_MIB.name)))),
         ],
     }
 }
@@ -435,20 +438,20 @@ fn scaling(t: &SummaryTable) -> Verdict {
 /// The external-planner experiment: the Python APF must fly the Rust APF's flight.
 fn external_apf(t: &SummaryTable) -> Verdict {
     const SAME: &[&str] = &[
-        "t_final_s",
-        "avg_trajectory_cost",
-        "min_obstacle_distance",
-        "min_inter_uav_distance",
-        "rms_formation_error",
-        "control_effort",
-        "j_tgt",
-        "j_form",
-        "j_ctrl",
+        S::T_FINAL_S.name,
+        S::AVG_TRAJECTORY_COST.name,
+        S::MIN_OBSTACLE_DISTANCE.name,
+        S::MIN_INTER_UAV_DISTANCE.name,
+        S::RMS_FORMATION_ERROR.name,
+        S::CONTROL_EFFORT.name,
+        S::J_TGT.name,
+        S::J_FORM.name,
+        S::J_CTRL.name,
     ];
     let diff =
         SAME.iter().map(|c| (t.value("apf", c).unwrap_or(f64::NAN) - t.value("apf_py", c).unwrap_or(f64::NAN)).abs()).fold(0.0, f64::max);
     let us = |p: &str, c: &str| t.value(p, c).unwrap_or(f64::NAN) * 1e6;
-    let failures = t.strs("failure").iter().filter(|f| !f.is_empty()).count();
+    let failures = t.strs(S::FAILURE.name).iter().filter(|f| !f.is_empty()).count();
     Verdict {
         paper: "(beyond the paper) Planners in other languages through the external-planner protocol (README, \"Adding a planner in Python\").".into(),
         comparison: String::new(),
@@ -466,11 +469,11 @@ fn external_apf(t: &SummaryTable) -> Verdict {
             )),
             note(format!(
                 "Round trip per step (median): apf_py {:.0} µs with {:.0} µs of its own time per UAV, template_py {:.0} µs with {:.1} µs; Rust apf {:.1} µs per UAV.",
-                us("apf_py", "median_step_time_s"),
-                us("apf_py", "median_solver_time_s"),
-                us("template_py", "median_step_time_s"),
-                us("template_py", "median_solver_time_s"),
-                us("apf", "median_step_time_s")
+                us("apf_py", S::MEDIAN_STEP_TIME_S.name),
+                us("apf_py", S::MEDIAN_SOLVER_TIME_S.name),
+                us("template_py", S::MEDIAN_STEP_TIME_S.name),
+                us("template_py", S::MEDIAN_SOLVER_TIME_S.name),
+                us("apf", S::MEDIAN_STEP_TIME_S.name)
             )),
         ],
     }

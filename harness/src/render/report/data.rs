@@ -1,5 +1,6 @@
 //! Reading an experiment's summary back for the report.
 
+use crate::columns::summary as S;
 use crate::error::{Error, Result};
 use polars::prelude::*;
 use std::path::Path;
@@ -37,7 +38,7 @@ impl SummaryTable {
 
     /// Row index of the run labelled `planner` (first match).
     pub fn row_of(&self, planner: &str) -> Option<usize> {
-        self.strs("planner").iter().position(|p| p == planner)
+        self.strs(S::PLANNER.name).iter().position(|p| p == planner)
     }
 
     pub fn value(&self, planner: &str, column: &str) -> Option<f64> {

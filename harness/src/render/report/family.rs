@@ -5,15 +5,17 @@
 //!
 //! It reads only the results folder: `summary.csv` (one row per run, with `family` and
 //! `instance`), `outcomes.csv` and `paired.csv` (written beside it by the run, see
-//! [`crate::stats`]), so the report says what the tables hold.
+//! [`crate::results::stats`]), so the report says what the tables hold.
 
 use super::claims::{self, note, Claim, Verdict};
 use super::data::SummaryTable;
+use crate::columns::summary as S;
+use crate::results::stats::bootstrap::median_interval;
+use crate::results::stats::wilson::wilson_interval;
+use crate::results::stats::Settings;
 use crate::results::tables::fmt_num;
-use crate::stats::bootstrap::median_interval;
-use crate::stats::wilson::wilson_interval;
-use crate::stats::Settings;
 use polars::prelude::*;
+use sim::outcome::Outcome;
 use std::path::Path;
 
 /// A single-flight verdict a family experiment re-evaluates per instance, on the rows of one
@@ -25,26 +27,26 @@ type Base = (&'static str, Option<&'static str>);
 const BASES: &[(&str, &[Base], &[&str])] = &[
     ("family_paper_layouts", &[("paper_3uav", Some("dnmpc")), ("table2", None)], &[]),
     ("family_table2_ipopt", &[("table2", None)], &[]),
-    ("family_sweep_m", &[("sweep_m", Some("dnmpc"))], &["accumulated_trajectory_cost", "avg_step_time_s"]),
-    ("family_sweep_beta2", &[("sweep_beta2", Some("dnmpc"))], &["j_form", "j_tgt"]),
-    ("family_comm_delay", &[("comm_delay", Some("dnmpc"))], &["avg_trajectory_cost", "t_final_s"]),
+    ("family_sweep_m", &[("sweep_m", Some("dnmpc"))], &[S::ACCUMULATED_TRAJECTORY_COST.name, S::AVG_STEP_TIME_S.name]),
+    ("family_sweep_beta2", &[("sweep_beta2", Some("dnmpc"))], &[S::J_FORM.name, S::J_TGT.name]),
+    ("family_comm_delay", &[("comm_delay", Some("dnmpc"))], &[S::AVG_TRAJECTORY_COST.name, S::T_FINAL_S.name]),
     ("family_disturbance", &[("disturbance", Some("dnmpc"))], &[]),
     ("family_hybrid_astar", &[("hybrid_astar_planar", None)], &[]),
 ];
 
 /// The metrics of the Table-2 style distribution table: (column, heading).
 const TABLE: &[(&str, &str)] = &[
-    ("avg_trajectory_cost", "avg trajectory cost (broadcasts)"),
-    ("avg_joint_plan_cost", "avg trajectory cost (joint plan)"),
-    ("min_inter_uav_distance", "min inter-UAV (m)"),
-    ("min_obstacle_distance", "min obstacle axis (m)"),
-    ("t_final_s", "t_final (s)"),
-    ("median_step_time_s", "median step time per UAV (s)"),
+    (S::AVG_TRAJECTORY_COST.name, "avg trajectory cost (broadcasts)"),
+    (S::AVG_JOINT_PLAN_COST.name, "avg trajectory cost (joint plan)"),
+    (S::MIN_INTER_UAV_DISTANCE.name, "min inter-UAV (m)"),
+    (S::MIN_OBSTACLE_DISTANCE.name, "min obstacle axis (m)"),
+    (S::T_FINAL_S.name, "t_final (s)"),
+    (S::MEDIAN_STEP_TIME_S.name, "median step time per UAV (s)"),
 ];
 
 /// The family verdict of experiment `name`, if its summary holds a family.
 pub fn verdict(name: &str, t: &SummaryTable, dir: &Path, sweep_column: Option<&str>) -> Option<Verdict> {
-    let family = t.strs("family").into_iter().find(|f| !f.is_empty())?;
+    let family = t.strs(S::FAMILY.name).into_iter().find(|f| !f.is_empty())?;
     let settings = Settings::default();
     let by_instance = instances(t, sweep_column);
     let n = by_instance.len();
@@ -92,7 +94,7 @@ fn pct(c: f64) -> String {
 /// The summary split into one table per instance, rows in sweep order (stable, so planners
 /// keep their experiment order within a sweep value).
 fn instances(t: &SummaryTable, sweep_column: Option<&str>) -> Vec<SummaryTable> {
-    let inst = t.strs("instance");
+    let inst = t.strs(S::INSTANCE.name);
     let x = sweep_column.map(|c| t.f64s(c)).unwrap_or_else(|| vec![0.0; t.height()]);
     let mut keys: Vec<String> = inst.clone();
     keys.sort_by_key(|k| k.parse::<i64>().unwrap_or(i64::MAX));
@@ -109,7 +111,7 @@ fn instances(t: &SummaryTable, sweep_column: Option<&str>) -> Vec<SummaryTable> 
 
 /// The rows of `planner` in `t` (`None` if it has none).
 fn only(t: &SummaryTable, planner: &str) -> Option<SummaryTable> {
-    let idx: Vec<u32> = t.strs("planner").iter().enumerate().filter(|(_, p)| *p == planner).map(|(r, _)| r as u32).collect();
+    let idx: Vec<u32> = t.strs(S::PLANNER.name).iter().enumerate().filter(|(_, p)| *p == planner).map(|(r, _)| r as u32).collect();
     if idx.is_empty() {
         return None;
     }
@@ -166,7 +168,7 @@ fn count_claims(base: &str, per: &[Vec<Claim>], s: &Settings) -> Vec<Claim> {
 fn sweep_ratio(by_instance: &[SummaryTable], sweep: &str, column: &str, s: &Settings) -> Claim {
     let mut per_planner: Vec<(String, Vec<f64>)> = Vec::new();
     for sub in by_instance {
-        let (p, x, v) = (sub.strs("planner"), sub.f64s(sweep), sub.f64s(column));
+        let (p, x, v) = (sub.strs(S::PLANNER.name), sub.f64s(sweep), sub.f64s(column));
         let mut labels = p.clone();
         labels.dedup();
         for l in labels {
@@ -199,20 +201,20 @@ fn read(path: &Path) -> Option<SummaryTable> {
 /// Pooled rows of a stats table: those whose every group column says `all`.
 fn pooled(t: &SummaryTable, group_columns: &[&str]) -> Vec<usize> {
     let cols: Vec<Vec<String>> = group_columns.iter().filter(|c| t.df.column(c).is_ok()).map(|c| t.strs(c)).collect();
-    (0..t.height()).filter(|&r| cols.iter().all(|c| c[r] == crate::stats::groups::ALL)).collect()
+    (0..t.height()).filter(|&r| cols.iter().all(|c| c[r] == crate::results::stats::groups::ALL)).collect()
 }
 
 /// Group columns a stats table may have besides its own.
 fn group_columns(t: &SummaryTable, own: &[&str]) -> Vec<String> {
-    t.df.get_column_names().iter().map(|c| c.to_string()).filter(|c| c != "planner" && !own.contains(&c.as_str())).collect()
+    t.df.get_column_names().iter().map(|c| c.to_string()).filter(|c| c != S::PLANNER.name && !own.contains(&c.as_str())).collect()
 }
 
 /// Outcome rates per planner over the whole family (pooled rows of outcomes.csv).
 fn outcome_table(path: &Path) -> String {
     let Some(t) = read(path) else { return String::new() };
-    let groups = group_columns(&t, &crate::stats::outcomes::COLUMNS);
+    let groups = group_columns(&t, &crate::results::stats::outcomes::COLUMNS);
     let rows = pooled(&t, &groups.iter().map(String::as_str).collect::<Vec<_>>());
-    let (planner, outcome) = (t.strs("planner"), t.strs("outcome"));
+    let (planner, outcome) = (t.strs(S::PLANNER.name), t.strs(S::OUTCOME.name));
     let (runs, count, lo, hi) = (t.f64s("runs"), t.f64s("count"), t.f64s("wilson_low"), t.f64s("wilson_high"));
     let mut labels: Vec<&String> = rows.iter().map(|&r| &planner[r]).collect();
     labels.dedup();
@@ -236,10 +238,10 @@ fn outcome_table(path: &Path) -> String {
         s += &format!(
             "| {l} | {} | {} | {} | {} | {} |\n",
             fmt_num(n),
-            cell("success"),
-            cell("collision"),
-            cell("timeout"),
-            cell("solver_failure")
+            cell(Outcome::Success.as_str()),
+            cell(Outcome::Collision.as_str()),
+            cell(Outcome::Timeout.as_str()),
+            cell(Outcome::SolverFailure.as_str())
         );
     }
     s + "\n"
@@ -247,8 +249,8 @@ fn outcome_table(path: &Path) -> String {
 
 /// Table 2's columns per planner as medians over the family with bootstrap intervals.
 fn distribution_table(t: &SummaryTable, s: &Settings) -> String {
-    let planner = t.strs("planner");
-    let reached = t.strs("reached");
+    let planner = t.strs(S::PLANNER.name);
+    let reached = t.strs(S::REACHED.name);
     let mut labels = planner.clone();
     labels.dedup();
     labels.sort();
@@ -263,7 +265,7 @@ fn distribution_table(t: &SummaryTable, s: &Settings) -> String {
                     .f64s(c)
                     .into_iter()
                     .enumerate()
-                    .filter(|(r, x)| &planner[*r] == l && x.is_finite() && (*c != "t_final_s" || reached[*r] == "true"))
+                    .filter(|(r, x)| &planner[*r] == l && x.is_finite() && (*c != S::T_FINAL_S.name || reached[*r] == "true"))
                     .map(|(_, x)| x)
                     .collect();
                 if v.is_empty() {
@@ -311,7 +313,7 @@ impl Paired {
 
 fn paired_rows(path: &Path) -> Vec<Paired> {
     let Some(t) = read(path) else { return Vec::new() };
-    let groups = group_columns(&t, &crate::stats::paired::COLUMNS);
+    let groups = group_columns(&t, &crate::results::stats::paired::COLUMNS);
     let rows = pooled(&t, &groups.iter().map(String::as_str).collect::<Vec<_>>());
     let (a, b, m, better) = (t.strs("planner_a"), t.strs("planner_b"), t.strs("metric"), t.strs("better"));
     let (n, r, lo, hi) = (t.f64s("n_pairs"), t.f64s("median_ratio"), t.f64s("ratio_ci_low"), t.f64s("ratio_ci_high"));
@@ -361,7 +363,7 @@ fn paired_table(rows: &[Paired]) -> String {
 
 /// Table 2's "CNMPC ≤ DNMPC" on both readings of the cost, over the family.
 fn cnmpc_claims(rows: &[Paired]) -> Vec<Claim> {
-    ["avg_trajectory_cost", "avg_joint_plan_cost"]
+    [S::AVG_TRAJECTORY_COST.name, S::AVG_JOINT_PLAN_COST.name]
         .iter()
         .filter_map(|metric| {
             let r = rows.iter().filter(|r| &r.metric == metric).find_map(|r| match (r.a.as_str(), r.b.as_str()) {

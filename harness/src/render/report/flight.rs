@@ -3,6 +3,7 @@
 
 use super::claims::{holds, note, Verdict};
 use super::data::SummaryTable;
+use crate::columns::summary as S;
 use crate::error::{Error, Result};
 use crate::results::tables::fmt_num;
 use polars::prelude::*;
@@ -27,7 +28,7 @@ fn per_uav_times(dir: &Path) -> Result<Vec<(String, i64, f64, f64)>> {
     let file = std::fs::File::open(&path).map_err(Error::io(format!("reading {}", path.display())))?;
     let df = ParquetReader::new(file).finish().map_err(|e| Error::Run(format!("reading {}: {e}", path.display())))?;
     let col = |n: &str| df.column(n).map_err(|e| Error::Run(format!("{}: {e}", path.display())));
-    let planners = col("planner")?.str().map_err(|e| Error::Run(e.to_string()))?.clone();
+    let planners = col(S::PLANNER.name)?.str().map_err(|e| Error::Run(e.to_string()))?.clone();
     let uavs = col("uav")?.cast(&DataType::Int64).map_err(|e| Error::Run(e.to_string()))?;
     let uavs = uavs.i64().map_err(|e| Error::Run(e.to_string()))?;
     let times = col("compute_time_s")?.f64().map_err(|e| Error::Run(e.to_string()))?.clone();
@@ -57,21 +58,21 @@ fn flight_sim(t: &SummaryTable, dir: &Path) -> Verdict {
         let cell = |x: Option<f64>| x.map_or("–".to_string(), |v| format!("{v:.3}"));
         table += &format!("| {p} | {u} | {mean:.3} | {max:.3} | {} | {} |\n", cell(paper.map(|x| x.0)), cell(paper.map(|x| x.1)));
     }
-    let planners = t.strs("planner");
+    let planners = t.strs(S::PLANNER.name);
     let col = |c: &str| t.f64s(c);
     let (reached, obs, sep, tm, tx) = (
-        t.strs("reached"),
-        col("min_obstacle_distance"),
-        col("min_inter_uav_distance"),
-        col("tracking_error_mean_m"),
-        col("tracking_error_max_m"),
+        t.strs(S::REACHED.name),
+        col(S::MIN_OBSTACLE_DISTANCE.name),
+        col(S::MIN_INTER_UAV_DISTANCE.name),
+        col(S::TRACKING_ERROR_MEAN_M.name),
+        col(S::TRACKING_ERROR_MAX_M.name),
     );
     table += "\nFig. 18 — the flights:\n\n| planner | reached | t_final (s) | min obstacle distance (radius 0.4) | min inter-UAV distance (ξ_pr 0.2) | tracking error mean / max (mm) |\n|---|---|---|---|---|---|\n";
     for (k, p) in planners.iter().enumerate() {
         table += &format!(
             "| {p} | {} | {} | {} | {} | {:.2} / {:.2} |\n",
             reached[k],
-            fmt_num(col("t_final_s")[k]),
+            fmt_num(col(S::T_FINAL_S.name)[k]),
             fmt_num(obs[k]),
             fmt_num(sep[k]),
             tm[k] * 1e3,
@@ -115,19 +116,19 @@ fn flight_sim(t: &SummaryTable, dir: &Path) -> Verdict {
 }
 
 fn model_mismatch(t: &SummaryTable) -> Verdict {
-    let planners = t.strs("planner");
-    let plants = t.strs("plant");
-    let reached = t.strs("reached");
+    let planners = t.strs(S::PLANNER.name);
+    let plants = t.strs(S::PLANT.name);
+    let reached = t.strs(S::REACHED.name);
     let col = |c: &str| t.f64s(c);
     let (tf, tm, tx, sep, obs, eff, time, fe) = (
-        col("t_final_s"),
-        col("tracking_error_mean_m"),
-        col("tracking_error_max_m"),
-        col("min_inter_uav_distance"),
-        col("min_obstacle_distance"),
-        col("control_effort"),
-        col("avg_step_time_s"),
-        col("rms_formation_error"),
+        col(S::T_FINAL_S.name),
+        col(S::TRACKING_ERROR_MEAN_M.name),
+        col(S::TRACKING_ERROR_MAX_M.name),
+        col(S::MIN_INTER_UAV_DISTANCE.name),
+        col(S::MIN_OBSTACLE_DISTANCE.name),
+        col(S::CONTROL_EFFORT.name),
+        col(S::AVG_STEP_TIME_S.name),
+        col(S::RMS_FORMATION_ERROR.name),
     );
     let mut table = String::from(
         "| planner | plant | reached | t_final (s) | tracking error mean / max (mm) | min inter-UAV | min obstacle | RMS formation error | control effort | avg time per UAV (ms) |\n|---|---|---|---|---|---|---|---|---|---|\n",

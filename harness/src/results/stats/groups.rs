@@ -1,13 +1,14 @@
 //! Which summary columns identify what a run flew, and how runs are grouped for the rate and
-//! paired tables. Works on summary rows ([`Row`]s as `Summary::row` builds them, or as read
+//! paired tables. Works on summary rows ([`Row`]s as `crate::results::rows::summary_row` builds them, or as read
 //! back from `summary.parquet`), with whichever of the key columns exist, so the same code
 //! serves experiments with or without sweeps, scenario families and instances.
 
+use crate::columns::summary as S;
 use sim::cell::{Cell, Row};
 
 /// The columns that say which scenario instance a run flew, in key order, when present:
 /// a scenario family and the instance's index in it.
-pub const INSTANCE_COLUMNS: [&str; 2] = ["family", "instance"];
+pub const INSTANCE_COLUMNS: [&str; 2] = [S::FAMILY.name, S::INSTANCE.name];
 
 /// The group value of the rows pooled over every group.
 pub const ALL: &str = "all";
@@ -28,14 +29,14 @@ impl Layout {
     pub fn of(rows: &[Row], sweep_column: Option<&str>) -> Self {
         let has = |c: &str| rows.first().is_some_and(|r| value(r, c).is_some());
         let sweep = sweep_column.filter(|c| has(c));
-        let family = has("family").then_some("family");
+        let family = has(S::FAMILY.name).then_some(S::FAMILY.name);
         let group_columns = family.into_iter().chain(sweep).map(String::from).collect();
         let key_columns = INSTANCE_COLUMNS
             .iter()
             .copied()
             .filter(|c| has(c))
             .chain(sweep)
-            .chain(has("seed").then_some("seed"))
+            .chain(has(S::SEED.name).then_some(S::SEED.name))
             .map(String::from)
             .collect();
         Self { group_columns, key_columns }
@@ -76,7 +77,7 @@ pub fn values_of(row: &Row, cols: &[String]) -> Vec<String> {
 pub fn planners(rows: &[Row]) -> Vec<String> {
     let mut out: Vec<String> = Vec::new();
     for r in rows {
-        let p = value(r, "planner").map(text).unwrap_or_default();
+        let p = value(r, S::PLANNER.name).map(text).unwrap_or_default();
         if !out.contains(&p) {
             out.push(p);
         }
@@ -114,26 +115,26 @@ mod tests {
     use super::*;
 
     fn row(planner: &str, extra: &[(&str, Cell)], seed: i64) -> Row {
-        let mut r: Row = vec![("planner".into(), Cell::Str(planner.into()))];
+        let mut r: Row = vec![(S::PLANNER.name.into(), Cell::Str(planner.into()))];
         r.extend(extra.iter().map(|(n, c)| (n.to_string(), c.clone())));
-        r.push(("seed".into(), Cell::I64(seed)));
+        r.push((S::SEED.name.into(), Cell::I64(seed)));
         r
     }
 
     #[test]
     fn layout_uses_the_columns_that_exist() {
         let plain = vec![row("a", &[], 0)];
-        assert_eq!(Layout::of(&plain, None), Layout { group_columns: vec![], key_columns: vec!["seed".into()] });
+        assert_eq!(Layout::of(&plain, None), Layout { group_columns: vec![], key_columns: vec![S::SEED.name.into()] });
         // A sweep column named but absent from the rows is ignored.
-        assert_eq!(Layout::of(&plain, Some("segments")).key_columns, vec!["seed".to_string()]);
+        assert_eq!(Layout::of(&plain, Some("segments")).key_columns, vec![S::SEED.name.to_string()]);
         let swept = vec![row("a", &[("loss_probability", Cell::F64(0.1))], 0)];
         let l = Layout::of(&swept, Some("loss_probability"));
         assert_eq!(l.group_columns, vec!["loss_probability".to_string()]);
-        assert_eq!(l.key_columns, vec!["loss_probability".to_string(), "seed".into()]);
-        let fam = vec![row("a", &[("family", Cell::Str("grid".into())), ("instance", Cell::I64(3))], 0)];
+        assert_eq!(l.key_columns, vec!["loss_probability".to_string(), S::SEED.name.into()]);
+        let fam = vec![row("a", &[(S::FAMILY.name, Cell::Str("grid".into())), (S::INSTANCE.name, Cell::I64(3))], 0)];
         let l = Layout::of(&fam, None);
-        assert_eq!(l.group_columns, vec!["family".to_string()]);
-        assert_eq!(l.key_columns, vec!["family".to_string(), "instance".into(), "seed".into()]);
+        assert_eq!(l.group_columns, vec![S::FAMILY.name.to_string()]);
+        assert_eq!(l.key_columns, vec![S::FAMILY.name.to_string(), S::INSTANCE.name.into(), S::SEED.name.into()]);
     }
 
     #[test]

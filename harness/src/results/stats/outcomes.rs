@@ -4,11 +4,12 @@
 
 use super::groups::{groups, planners, text, value, Layout};
 use super::wilson::wilson_interval;
+use crate::columns::summary as S;
 use sim::cell::{Cell, Row};
 use sim::outcome::Outcome;
 
 /// The columns after the group columns, in order.
-pub const COLUMNS: [&str; 7] = ["outcome", "runs", "count", "rate", "wilson_low", "wilson_high", "confidence"];
+pub const COLUMNS: [&str; 7] = [S::OUTCOME.name, "runs", "count", "rate", "wilson_low", "wilson_high", "confidence"];
 
 /// The rows of `outcomes.csv` for summary rows `rows` (columns: `planner`, the group
 /// columns, then [`COLUMNS`]). Rows without an `outcome` cell are not counted.
@@ -21,8 +22,8 @@ pub fn outcome_rows(rows: &[Row], layout: &Layout, confidence: f64) -> Vec<Row> 
                 .rows
                 .iter()
                 .map(|&k| &rows[k])
-                .filter(|r| value(r, "planner").map(text).as_deref() == Some(planner.as_str()))
-                .filter_map(|r| value(r, "outcome").map(text).and_then(|s| Outcome::parse(&s)))
+                .filter(|r| value(r, S::PLANNER.name).map(text).as_deref() == Some(planner.as_str()))
+                .filter_map(|r| value(r, S::OUTCOME.name).map(text).and_then(|s| Outcome::parse(&s)))
                 .collect();
             let n = outcomes.len() as u64;
             if n == 0 {
@@ -31,10 +32,10 @@ pub fn outcome_rows(rows: &[Row], layout: &Layout, confidence: f64) -> Vec<Row> 
             for o in Outcome::ALL {
                 let k = outcomes.iter().filter(|x| **x == o).count() as u64;
                 let (lo, hi) = wilson_interval(k, n, confidence);
-                let mut row: Row = vec![("planner".into(), Cell::Str(planner.clone()))];
+                let mut row: Row = vec![(S::PLANNER.name.into(), Cell::Str(planner.clone()))];
                 row.extend(layout.group_columns.iter().cloned().zip(g.values.iter().map(|v| Cell::Str(v.clone()))));
                 row.extend([
-                    ("outcome".into(), Cell::Str(o.as_str().into())),
+                    (S::OUTCOME.name.into(), Cell::Str(o.as_str().into())),
                     ("runs".into(), Cell::I64(n as i64)),
                     ("count".into(), Cell::I64(k as i64)),
                     ("rate".into(), Cell::F64(k as f64 / n as f64)),
@@ -52,14 +53,14 @@ pub fn outcome_rows(rows: &[Row], layout: &Layout, confidence: f64) -> Vec<Row> 
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::stats::groups::number;
+    use crate::results::stats::groups::number;
 
     fn run(planner: &str, loss: f64, outcome: &str) -> Row {
         vec![
-            ("planner".into(), Cell::Str(planner.into())),
+            (S::PLANNER.name.into(), Cell::Str(planner.into())),
             ("loss".into(), Cell::F64(loss)),
-            ("seed".into(), Cell::I64(0)),
-            ("outcome".into(), Cell::Str(outcome.into())),
+            (S::SEED.name.into(), Cell::I64(0)),
+            (S::OUTCOME.name.into(), Cell::Str(outcome.into())),
         ]
     }
 
@@ -79,9 +80,9 @@ mod tests {
         let find = |p: &str, g: &str, o: &str| {
             out.iter()
                 .find(|r| {
-                    text(value(r, "planner").unwrap()) == p
+                    text(value(r, S::PLANNER.name).unwrap()) == p
                         && text(value(r, "loss").unwrap()) == g
-                        && text(value(r, "outcome").unwrap()) == o
+                        && text(value(r, S::OUTCOME.name).unwrap()) == o
                 })
                 .unwrap()
                 .clone()

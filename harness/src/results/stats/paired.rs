@@ -18,6 +18,7 @@ use super::bootstrap::median_interval;
 use super::groups::{groups, number, planners, text, value, values_of, Layout};
 use super::wilcoxon::signed_rank;
 use super::Settings;
+use crate::columns::summary as S;
 use sim::cell::{Cell, Row};
 use sim::metrics::median;
 
@@ -63,15 +64,15 @@ const fn m(column: &'static str, better: Better, reached_only: bool) -> Metric {
 /// obstacle axis rather than the clearance, which can be ≤ 0 and has no ratio), the time to
 /// goal, and the formation error.
 pub const HEADLINE: &[Metric] = &[
-    m("avg_trajectory_cost", Better::Lower, false),
-    m("avg_joint_plan_cost", Better::Lower, false),
-    m("accumulated_trajectory_cost", Better::Lower, false),
-    m("median_step_time_s", Better::Lower, false),
-    m("p99_step_time_s", Better::Lower, false),
-    m("min_inter_uav_distance", Better::Higher, false),
-    m("min_obstacle_distance", Better::Higher, false),
-    m("t_final_s", Better::Lower, true),
-    m("rms_formation_error", Better::Lower, false),
+    m(S::AVG_TRAJECTORY_COST.name, Better::Lower, false),
+    m(S::AVG_JOINT_PLAN_COST.name, Better::Lower, false),
+    m(S::ACCUMULATED_TRAJECTORY_COST.name, Better::Lower, false),
+    m(S::MEDIAN_STEP_TIME_S.name, Better::Lower, false),
+    m(S::P99_STEP_TIME_S.name, Better::Lower, false),
+    m(S::MIN_INTER_UAV_DISTANCE.name, Better::Higher, false),
+    m(S::MIN_OBSTACLE_DISTANCE.name, Better::Higher, false),
+    m(S::T_FINAL_S.name, Better::Lower, true),
+    m(S::RMS_FORMATION_ERROR.name, Better::Lower, false),
 ];
 
 /// The columns after the group columns, in order.
@@ -97,12 +98,13 @@ pub const COLUMNS: [&str; 16] = [
 /// The (a, b) values of the runs of planners `a` and `b` in `rows[idx]` paired on the key
 /// columns, for one metric.
 pub fn pairs(rows: &[Row], idx: &[usize], layout: &Layout, a: &str, b: &str, metric: &Metric) -> Vec<(f64, f64)> {
-    let of =
-        |p: &str| -> Vec<&Row> { idx.iter().map(|&k| &rows[k]).filter(|r| value(r, "planner").map(text).as_deref() == Some(p)).collect() };
+    let of = |p: &str| -> Vec<&Row> {
+        idx.iter().map(|&k| &rows[k]).filter(|r| value(r, S::PLANNER.name).map(text).as_deref() == Some(p)).collect()
+    };
     let (ra, rb) = (of(a), of(b));
     let usable = |r: &Row| {
         let x = number(r, metric.column);
-        let reached = !metric.reached_only || matches!(value(r, "reached"), Some(Cell::Bool(true)));
+        let reached = !metric.reached_only || matches!(value(r, S::REACHED.name), Some(Cell::Bool(true)));
         (x.is_finite() && x > 0.0 && reached).then_some(x)
     };
     let mut out = Vec::new();
@@ -187,12 +189,12 @@ mod tests {
 
     fn run(planner: &str, seed: i64, cost: f64, reached: bool) -> Row {
         vec![
-            ("planner".into(), Cell::Str(planner.into())),
-            ("seed".into(), Cell::I64(seed)),
-            ("reached".into(), Cell::Bool(reached)),
-            ("avg_trajectory_cost".into(), Cell::F64(cost)),
-            ("t_final_s".into(), Cell::F64(10.0 + cost)),
-            ("median_solver_time_s".into(), Cell::F64(if planner == "c" { f64::NAN } else { 1e-4 })),
+            (S::PLANNER.name.into(), Cell::Str(planner.into())),
+            (S::SEED.name.into(), Cell::I64(seed)),
+            (S::REACHED.name.into(), Cell::Bool(reached)),
+            (S::AVG_TRAJECTORY_COST.name.into(), Cell::F64(cost)),
+            (S::T_FINAL_S.name.into(), Cell::F64(10.0 + cost)),
+            (S::MEDIAN_SOLVER_TIME_S.name.into(), Cell::F64(if planner == "c" { f64::NAN } else { 1e-4 })),
         ]
     }
 
@@ -207,12 +209,12 @@ mod tests {
         rows.extend((1..6).map(|s| run("b", s, 2.0 + s as f64, s != 3)));
         let layout = Layout::of(&rows, None);
         let idx: Vec<usize> = (0..rows.len()).collect();
-        let cost = m("avg_trajectory_cost", Better::Lower, false);
+        let cost = m(S::AVG_TRAJECTORY_COST.name, Better::Lower, false);
         assert_eq!(pairs(&rows, &idx, &layout, "a", "b", &cost), vec![(2.0, 3.0), (3.0, 4.0), (4.0, 5.0), (5.0, 6.0)]);
-        let time = m("t_final_s", Better::Lower, true);
+        let time = m(S::T_FINAL_S.name, Better::Lower, true);
         assert_eq!(pairs(&rows, &idx, &layout, "a", "b", &time).len(), 3);
         rows.push(run("c", 1, 1.0, true));
-        let solver = m("median_solver_time_s", Better::Lower, false);
+        let solver = m(S::MEDIAN_SOLVER_TIME_S.name, Better::Lower, false);
         assert!(pairs(&rows, &idx_all(&rows), &layout, "a", "c", &solver).is_empty());
     }
 
@@ -226,7 +228,7 @@ mod tests {
         // interval, A better on all, exact Wilcoxon p = 2/2^8.
         let rows: Vec<Row> = (0..8).flat_map(|s| [run("a", s, 0.8 * (1.0 + s as f64), true), run("b", s, 1.0 + s as f64, true)]).collect();
         let layout = Layout::of(&rows, None);
-        let out = paired_rows(&rows, &layout, &[m("avg_trajectory_cost", Better::Lower, false)], &settings());
+        let out = paired_rows(&rows, &layout, &[m(S::AVG_TRAJECTORY_COST.name, Better::Lower, false)], &settings());
         assert_eq!(out.len(), 1);
         let r = &out[0];
         let cell = |c: &str| value(r, c).unwrap().clone();
@@ -241,7 +243,7 @@ mod tests {
         assert_eq!(cell("wilcoxon_p"), Cell::F64(2.0 / 256.0));
         assert_eq!(cell("wilcoxon_method"), Cell::Str("exact".into()));
         // Higher-is-better flips the share.
-        let out = paired_rows(&rows, &layout, &[m("avg_trajectory_cost", Better::Higher, false)], &settings());
+        let out = paired_rows(&rows, &layout, &[m(S::AVG_TRAJECTORY_COST.name, Better::Higher, false)], &settings());
         assert_eq!(value(&out[0], "share_a_better"), Some(&Cell::F64(0.0)));
     }
 
@@ -261,13 +263,13 @@ mod tests {
         assert_eq!(out.len(), 3 * 3 * HEADLINE.len());
         assert_eq!(out[0].iter().map(|(n, _)| n.as_str()).collect::<Vec<_>>()[1..], COLUMNS);
         // Metrics the rows lack give n_pairs = 0 and NaN, not an error.
-        let missing = out.iter().find(|r| value(r, "metric") == Some(&Cell::Str("p99_step_time_s".into()))).unwrap();
+        let missing = out.iter().find(|r| value(r, "metric") == Some(&Cell::Str(S::P99_STEP_TIME_S.name.into()))).unwrap();
         assert_eq!(value(missing, "n_pairs"), Some(&Cell::I64(0)));
         assert!(number(missing, "median_ratio").is_nan() && number(missing, "wilcoxon_p").is_nan());
         // The pooled group pairs on (loss, seed): two pairs per planner pair.
         let pooled = out.iter().find(|r| value(r, "loss") == Some(&Cell::Str("all".into()))).unwrap();
         assert_eq!(value(pooled, "n_pairs"), Some(&Cell::I64(2)));
-        let single: Vec<Row> = rows.iter().filter(|r| value(r, "planner") == Some(&Cell::Str("a".into()))).cloned().collect();
+        let single: Vec<Row> = rows.iter().filter(|r| value(r, S::PLANNER.name) == Some(&Cell::Str("a".into()))).cloned().collect();
         assert!(paired_rows(&single, &Layout::of(&single, Some("loss")), HEADLINE, &settings()).is_empty());
     }
 }

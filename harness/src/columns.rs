@@ -1,0 +1,299 @@
+//! The column schema: every column of `summary.csv` / `summary.parquet` (one row per run) and
+//! of `steps.parquet` (one row per UAV and step), each once, with its name, unit and meaning.
+//! Rows, Markdown tables, statistics, claims and the generated column reference
+//! (`docs/columns.md`, [`reference`]) all read the names from here.
+//!
+//! One term for timing: a UAV's **compute time** is the time one UAV's plan takes at the
+//! harness's one timing boundary (`planners/src/timing.rs`: problem building,
+//! neighbour/obstacle preparation, solve, tracker and fallback; the joint step for centralized
+//! planners). The `*_step_time_s` summary columns are statistics of it over a run's steps.
+
+/// One column of a results table.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Column {
+    pub name: &'static str,
+    /// The unit of its values, `""` for none (text, flags, counts).
+    pub unit: &'static str,
+    pub description: &'static str,
+}
+
+const fn col(name: &'static str, unit: &'static str, description: &'static str) -> Column {
+    Column { name, unit, description }
+}
+
+/// The columns of `summary.csv` (and `summary.parquet`, `summary.md`).
+pub mod summary {
+    use super::{col, Column};
+
+    pub const PLANNER: Column = col("planner", "", "the planner entry's label");
+    pub const SCENARIO_FILE: Column =
+        col("scenario_file", "", "the swept column of a sweep over whole scenario files (`parameter = \"scenario\"`): the file as written");
+    pub const FAMILY: Column = col("family", "", "the scenario family's kind (experiments with a `[family]`)");
+    pub const INSTANCE: Column = col("instance", "", "the family member's index (experiments with a `[family]`)");
+    pub const REJECTED_DRAWS: Column =
+        col("rejected_draws", "", "draws the family rejected before this member was accepted (experiments with a `[family]`)");
+    pub const RUN: Column = col("run", "", "index of the run in the experiment's expansion (shards keep it)");
+    pub const SCENARIO: Column = col("scenario", "", "the scenario's name");
+    pub const N_UAVS: Column = col("n_uavs", "", "number of UAVs");
+    pub const SEED: Column = col("seed", "", "the run's seed");
+    pub const REACHED: Column = col("reached", "", "all UAVs within `tolerance_m` of their targets before `time_cap_s`");
+    pub const OUTCOME: Column = col("outcome", "", "`collision`, `solver_failure`, `timeout` or `success` (docs/statistics)");
+    pub const T_FINAL_S: Column = col("t_final_s", "s", "simulated time at the run's end");
+    pub const STEPS: Column = col("steps", "", "control steps flown");
+    pub const AVG_TRAJECTORY_COST: Column = col(
+        "avg_trajectory_cost",
+        "",
+        "mean over steps and UAVs of J_i(t) = h·Σ_q L_i(τ_q), the unpenalized stage cost of the plan made at that step, \
+         evaluated by the harness from the planner's prediction and the broadcasts the UAV saw",
+    );
+    pub const AVG_JOINT_PLAN_COST: Column = col(
+        "avg_joint_plan_cost",
+        "",
+        "the same mean with each plan evaluated against the committed joint plan: the neighbours' predictions from the \
+         plans they made at that same step instead of their (shifted, possibly delayed) broadcasts",
+    );
+    pub const ACCUMULATED_TRAJECTORY_COST: Column = col("accumulated_trajectory_cost", "", "Σ_k J_i(t_k)·Δ averaged over UAVs");
+    pub const AVG_PLANAR_TRAJECTORY_COST: Column =
+        col("avg_planar_trajectory_cost", "", "`avg_trajectory_cost` with the z components dropped (Fig. 12)");
+    pub const AVG_STEP_TIME_S: Column = col("avg_step_time_s", "s", "mean over steps and UAVs of a UAV's compute time");
+    pub const MEDIAN_STEP_TIME_S: Column = col("median_step_time_s", "s", "median over steps and UAVs of a UAV's compute time");
+    pub const MAX_STEP_TIME_S: Column = col("max_step_time_s", "s", "maximum over steps and UAVs of a UAV's compute time");
+    pub const P99_STEP_TIME_S: Column = col("p99_step_time_s", "s", "99th percentile over steps and UAVs of a UAV's compute time");
+    pub const AVG_SOLVER_TIME_S: Column = col(
+        "avg_solver_time_s",
+        "s",
+        "mean of the numerical solve alone (NLP/QP solve, A* search) within the compute time; NaN for planners without one",
+    );
+    pub const MEDIAN_SOLVER_TIME_S: Column =
+        col("median_solver_time_s", "s", "median of the numerical solve alone; NaN for planners without one");
+    pub const AVG_STEP_WALL_TIME_S: Column =
+        col("avg_step_wall_time_s", "s", "mean over steps of the wall time of the planner's whole `plan` call (all UAVs)");
+    pub const P99_STEP_WALL_TIME_S: Column =
+        col("p99_step_wall_time_s", "s", "99th percentile over steps of the wall time of the whole `plan` call (all UAVs)");
+    pub const MIN_OBSTACLE_DISTANCE: Column =
+        col("min_obstacle_distance", "m", "minimum horizontal distance to an obstacle axis over all step samples and the final state");
+    pub const MIN_OBSTACLE_CLEARANCE: Column =
+        col("min_obstacle_clearance", "m", "minimum of (distance to the axis − that obstacle's radius); below 0 is a violation");
+    pub const MIN_INTER_UAV_DISTANCE: Column =
+        col("min_inter_uav_distance", "m", "minimum 3-D distance between two UAVs, exact over all pairs and samples");
+    pub const RMS_FORMATION_ERROR: Column =
+        col("rms_formation_error", "m", "square root of the mean over samples and unordered pairs of ‖p_i − p_j − θ_ij‖²");
+    pub const CONTROL_EFFORT: Column = col("control_effort", "m²/s³", "Σ_i Σ_k ‖a_i,k‖²Δ");
+    pub const J_TGT: Column = col("j_tgt", "", "the unweighted target part of J_i(t_k), times Δ, summed over steps and UAVs");
+    pub const J_FORM: Column = col("j_form", "", "the unweighted formation part of J_i(t_k), times Δ, summed over steps and UAVs");
+    pub const J_CTRL: Column = col("j_ctrl", "", "the unweighted control part of J_i(t_k), times Δ, summed over steps and UAVs");
+    pub const DECISION_VARS: Column = col("decision_vars", "", "decision variables per problem, from the planner");
+    pub const CONSTRAINTS: Column = col("constraints", "", "constraints per problem, from the planner");
+    pub const COMPLEXITY: Column = col("complexity", "", "Table 1's complexity expression evaluated, from the planner");
+    pub const SOLVER_FAILURES: Column = col(
+        "solver_failures",
+        "",
+        "UAV-steps whose status is neither `converged` nor `stagnated` (the native solver's stop when the objective no \
+         longer falls at a penalty's kink)",
+    );
+    pub const SATURATED_INPUTS: Column = col("saturated_inputs", "", "inputs the actuator box had to clip");
+    pub const MEAN_ITERATIONS: Column = col("mean_iterations", "", "mean solver iterations per UAV-step");
+    pub const PEAK_RSS_MIB: Column = col(
+        "peak_rss_mib",
+        "MiB",
+        "the process's VmHWM read after the run (a process high-water mark: with `parallel = false` and runs in ascending \
+         size it is the run's own peak or an earlier larger one)",
+    );
+    pub const PLANT: Column = col("plant", "", "the scenario's plant");
+    pub const TRACKING_ERROR_MEAN_M: Column = col("tracking_error_mean_m", "m", "mean one-step plan-vs-flight position error");
+    pub const TRACKING_ERROR_MAX_M: Column = col("tracking_error_max_m", "m", "maximum one-step plan-vs-flight position error");
+    pub const FAILURE: Column = col("failure", "", "why the run stopped early (an external planner's error), empty otherwise");
+
+    /// The columns in order. The swept parameter's column (named by the parameter's last path
+    /// segment, e.g. `segments`, or [`SCENARIO_FILE`]) follows `planner`, and a family's three
+    /// columns follow it, before `run`.
+    pub const ALL: &[Column] = &[
+        PLANNER,
+        FAMILY,
+        INSTANCE,
+        REJECTED_DRAWS,
+        RUN,
+        SCENARIO,
+        N_UAVS,
+        SEED,
+        REACHED,
+        OUTCOME,
+        T_FINAL_S,
+        STEPS,
+        AVG_TRAJECTORY_COST,
+        AVG_JOINT_PLAN_COST,
+        ACCUMULATED_TRAJECTORY_COST,
+        AVG_PLANAR_TRAJECTORY_COST,
+        AVG_STEP_TIME_S,
+        MEDIAN_STEP_TIME_S,
+        MAX_STEP_TIME_S,
+        P99_STEP_TIME_S,
+        AVG_SOLVER_TIME_S,
+        MEDIAN_SOLVER_TIME_S,
+        AVG_STEP_WALL_TIME_S,
+        P99_STEP_WALL_TIME_S,
+        MIN_OBSTACLE_DISTANCE,
+        MIN_OBSTACLE_CLEARANCE,
+        MIN_INTER_UAV_DISTANCE,
+        RMS_FORMATION_ERROR,
+        CONTROL_EFFORT,
+        J_TGT,
+        J_FORM,
+        J_CTRL,
+        DECISION_VARS,
+        CONSTRAINTS,
+        COMPLEXITY,
+        SOLVER_FAILURES,
+        SATURATED_INPUTS,
+        MEAN_ITERATIONS,
+        PEAK_RSS_MIB,
+        PLANT,
+        TRACKING_ERROR_MEAN_M,
+        TRACKING_ERROR_MAX_M,
+        FAILURE,
+    ];
+}
+
+/// The columns of `steps.parquet`.
+pub mod step {
+    use super::{col, Column};
+
+    pub const STEP: Column = col("step", "", "the control step's index");
+    pub const TIME_S: Column = col("time_s", "s", "simulated time at the step's start");
+    pub const UAV: Column = col("uav", "", "the UAV (1-based)");
+    pub const P_X: Column = col("p_x", "m", "position at the step's start, x");
+    pub const P_Y: Column = col("p_y", "m", "position at the step's start, y");
+    pub const P_Z: Column = col("p_z", "m", "position at the step's start, z");
+    pub const V_X: Column = col("v_x", "m/s", "velocity at the step's start, x");
+    pub const V_Y: Column = col("v_y", "m/s", "velocity at the step's start, y");
+    pub const V_Z: Column = col("v_z", "m/s", "velocity at the step's start, z");
+    pub const A_X: Column = col("a_x", "m/s²", "applied input (acceleration), x");
+    pub const A_Y: Column = col("a_y", "m/s²", "applied input (acceleration), y");
+    pub const A_Z: Column = col("a_z", "m/s²", "applied input (acceleration), z");
+    pub const INPUT_SATURATED: Column = col("input_saturated", "", "the actuator box clipped the input");
+    pub const PHI_C_RAD: Column = col("phi_c_rad", "rad", "commanded roll");
+    pub const THETA_C_RAD: Column = col("theta_c_rad", "rad", "commanded pitch");
+    pub const COMPUTE_TIME_S: Column = col("compute_time_s", "s", "the UAV's compute time for this step");
+    pub const JOINT_TIMING: Column =
+        col("joint_timing", "", "the compute time is one joint solve shared by every UAV of the step (centralized planners)");
+    pub const SOLVER_TIME_S: Column =
+        col("solver_time_s", "s", "the numerical solve alone within the compute time; NaN for planners without one");
+    pub const STEP_WALL_TIME_S: Column = col("step_wall_time_s", "s", "wall time of the planner's whole `plan` call (all UAVs)");
+    pub const ITERATIONS: Column = col("iterations", "", "solver iterations");
+    pub const STATUS: Column = col("status", "", "the solver's status (docs/statistics)");
+    pub const OBJECTIVE: Column = col("objective", "", "the solver's objective (penalized)");
+    pub const TRAJECTORY_COST: Column = col("trajectory_cost", "", "J_i(t) of the plan made at this step");
+    pub const JOINT_PLAN_COST: Column = col("joint_plan_cost", "", "J_i(t) against the committed joint plan");
+    pub const PLANAR_TRAJECTORY_COST: Column = col("planar_trajectory_cost", "", "J_i(t) with the z components dropped");
+    pub const J_TGT: Column = col("j_tgt", "", "the unweighted target part of J_i(t)");
+    pub const J_FORM: Column = col("j_form", "", "the unweighted formation part of J_i(t)");
+    pub const J_CTRL: Column = col("j_ctrl", "", "the unweighted control part of J_i(t)");
+    pub const MIN_OBSTACLE_DISTANCE: Column = col("min_obstacle_distance", "m", "horizontal distance to the nearest obstacle axis");
+    pub const MIN_NEIGHBOUR_DISTANCE: Column = col("min_neighbour_distance", "m", "distance to the nearest other UAV");
+    pub const OBSTACLE_DISTANCES: Column = col("obstacle_distances", "m", "list: horizontal distance to every obstacle axis");
+    pub const NEIGHBOUR_DISTANCES: Column = col(
+        "neighbour_distances",
+        "m",
+        "list: distance to every UAV in communication range (all others without a radius), in order, self omitted",
+    );
+    pub const PRED_X: Column = col("pred_x", "m", "list: the plan's N + 1 predicted positions, x");
+    pub const PRED_Y: Column = col("pred_y", "m", "list: the plan's N + 1 predicted positions, y");
+    pub const PRED_Z: Column = col("pred_z", "m", "list: the plan's N + 1 predicted positions, z");
+
+    /// The columns in order, after the summary's identifying columns `planner`, the sweep
+    /// column, the family's three, `run` and `seed`.
+    pub const ALL: &[Column] = &[
+        STEP,
+        TIME_S,
+        UAV,
+        P_X,
+        P_Y,
+        P_Z,
+        V_X,
+        V_Y,
+        V_Z,
+        A_X,
+        A_Y,
+        A_Z,
+        INPUT_SATURATED,
+        PHI_C_RAD,
+        THETA_C_RAD,
+        COMPUTE_TIME_S,
+        JOINT_TIMING,
+        SOLVER_TIME_S,
+        STEP_WALL_TIME_S,
+        ITERATIONS,
+        STATUS,
+        OBJECTIVE,
+        TRAJECTORY_COST,
+        JOINT_PLAN_COST,
+        PLANAR_TRAJECTORY_COST,
+        J_TGT,
+        J_FORM,
+        J_CTRL,
+        MIN_OBSTACLE_DISTANCE,
+        MIN_NEIGHBOUR_DISTANCE,
+        OBSTACLE_DISTANCES,
+        NEIGHBOUR_DISTANCES,
+        PRED_X,
+        PRED_Y,
+        PRED_Z,
+    ];
+}
+
+/// The column reference page (`docs/columns.md`), generated from this schema.
+pub fn reference() -> String {
+    let table = |cols: &[Column]| -> String {
+        let mut t = String::from("| column | unit | meaning |\n|---|---|---|\n");
+        for c in cols {
+            t += &format!("| `{}` | {} | {} |\n", c.name, c.unit, c.description);
+        }
+        t
+    };
+    format!(
+        "# Results columns\n\n\
+         Generated from `harness/src/columns.rs` by `harness::columns::reference`; a test fails when this page is stale.\n\n\
+         A UAV's **compute time** is the time one UAV's plan takes at the harness's one timing boundary \
+         (`planners/src/timing.rs`: problem building, neighbour and obstacle preparation, solve, tracker and fallback; \
+         the joint step for centralized planners). The `*_step_time_s` summary columns are statistics of it over a \
+         run's steps, and `compute_time_s` is its value at one step.\n\n\
+         ## `summary.csv`, `summary.parquet`\n\n\
+         One row per run. The swept parameter's column, if any, follows `planner` (named by the parameter's last path \
+         segment, e.g. `segments`, or `{}` for a sweep over scenario files); the family's three columns come before `run` \
+         in experiments with a `[family]`.\n\n{}\n\
+         ## `steps.parquet`\n\n\
+         One row per UAV and step: `{}`, the sweep column, the family's columns, `{}` and `{}` as in the summary, then:\n\n{}",
+        summary::SCENARIO_FILE.name,
+        table(summary::ALL),
+        summary::PLANNER.name,
+        summary::RUN.name,
+        summary::SEED.name,
+        table(step::ALL),
+    )
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn every_column_is_named_once_per_table_with_a_description() {
+        for cols in [summary::ALL, step::ALL] {
+            for (k, c) in cols.iter().enumerate() {
+                assert!(!c.description.is_empty() && !c.description.contains('|'), "{c:?}");
+                assert!(cols[..k].iter().all(|d| d.name != c.name), "{} twice", c.name);
+            }
+        }
+    }
+
+    #[test]
+    fn docs_columns_md_is_current() {
+        let page = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../docs/columns.md");
+        let expected = reference();
+        if std::fs::read_to_string(&page).ok().as_deref() != Some(expected.as_str()) {
+            let fresh = std::env::temp_dir().join("swarmbench-columns.md");
+            std::fs::write(&fresh, &expected).unwrap();
+            panic!("{} is stale: the schema gives {} (cp it there)", page.display(), fresh.display());
+        }
+    }
+}

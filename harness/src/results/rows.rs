@@ -1,0 +1,110 @@
+//! The rows of a run's tables: its summary row and its step rows, column names from the
+//! schema ([`crate::columns`]).
+
+use super::entry::RunIdentity;
+use crate::columns::{step as T, summary as S, Column};
+use sim::cell::{Cell, Row};
+use sim::metrics::Summary;
+use sim::records::RunRecord;
+
+/// The summary row of a run, in the schema's column order ([`S::ALL`]; the family's columns
+/// are added by [`FamilyTag::tag`](crate::experiment::families::FamilyTag::tag)).
+pub fn summary_row(id: &RunIdentity, summary: &Summary) -> Row {
+    let f = |n: &str, x: f64| (n.to_string(), Cell::F64(x));
+    let i = |n: &str, x: usize| (n.to_string(), Cell::I64(x as i64));
+    let mut row: Row = vec![(S::PLANNER.name.into(), Cell::Str(summary.planner.clone()))];
+    row.extend(id.sweep.clone());
+    row.push(i(S::RUN.name, id.run));
+    row.extend([
+        (S::SCENARIO.name.into(), Cell::Str(summary.scenario.clone())),
+        i(S::N_UAVS.name, summary.n_uavs),
+        i(S::SEED.name, summary.seed as usize),
+        (S::REACHED.name.into(), Cell::Bool(summary.reached)),
+        (S::OUTCOME.name.into(), Cell::Str(summary.outcome.as_str().into())),
+        f(S::T_FINAL_S.name, summary.t_final_s),
+        i(S::STEPS.name, summary.steps),
+        f(S::AVG_TRAJECTORY_COST.name, summary.avg_trajectory_cost),
+        f(S::AVG_JOINT_PLAN_COST.name, summary.avg_joint_plan_cost),
+        f(S::ACCUMULATED_TRAJECTORY_COST.name, summary.accumulated_trajectory_cost),
+        f(S::AVG_PLANAR_TRAJECTORY_COST.name, summary.avg_planar_trajectory_cost),
+        f(S::AVG_STEP_TIME_S.name, summary.avg_step_time_s),
+        f(S::MEDIAN_STEP_TIME_S.name, summary.median_step_time_s),
+        f(S::MAX_STEP_TIME_S.name, summary.max_step_time_s),
+        f(S::P99_STEP_TIME_S.name, summary.p99_step_time_s),
+        f(S::AVG_SOLVER_TIME_S.name, summary.avg_solver_time_s),
+        f(S::MEDIAN_SOLVER_TIME_S.name, summary.median_solver_time_s),
+        f(S::AVG_STEP_WALL_TIME_S.name, summary.avg_step_wall_time_s),
+        f(S::P99_STEP_WALL_TIME_S.name, summary.p99_step_wall_time_s),
+        f(S::MIN_OBSTACLE_DISTANCE.name, summary.min_obstacle_distance),
+        f(S::MIN_OBSTACLE_CLEARANCE.name, summary.min_obstacle_clearance),
+        f(S::MIN_INTER_UAV_DISTANCE.name, summary.min_inter_uav_distance),
+        f(S::RMS_FORMATION_ERROR.name, summary.rms_formation_error),
+        f(S::CONTROL_EFFORT.name, summary.control_effort),
+        f(S::J_TGT.name, summary.j_tgt),
+        f(S::J_FORM.name, summary.j_form),
+        f(S::J_CTRL.name, summary.j_ctrl),
+        i(S::DECISION_VARS.name, summary.decision_vars),
+        i(S::CONSTRAINTS.name, summary.constraints),
+        f(S::COMPLEXITY.name, summary.complexity),
+        i(S::SOLVER_FAILURES.name, summary.solver_failures),
+        i(S::SATURATED_INPUTS.name, summary.saturated_inputs),
+        f(S::MEAN_ITERATIONS.name, summary.mean_iterations),
+        f(S::PEAK_RSS_MIB.name, id.peak_rss_mib()),
+        (S::PLANT.name.into(), Cell::Str(summary.plant.clone())),
+        f(S::TRACKING_ERROR_MEAN_M.name, summary.tracking_error_mean_m),
+        f(S::TRACKING_ERROR_MAX_M.name, summary.tracking_error_max_m),
+        (S::FAILURE.name.into(), Cell::Str(summary.failure.clone())),
+    ]);
+    row
+}
+
+/// The per-step rows of a run (one per UAV and step), in the schema's column order
+/// ([`T::ALL`] after the identifying columns).
+pub fn step_rows(id: &RunIdentity, run: &RunRecord) -> Vec<Row> {
+    run.records
+        .iter()
+        .map(|r| {
+            let f = |n: &str, x: f64| (n.to_string(), Cell::F64(x));
+            let v3 =
+                |[x, y, z]: [Column; 3], v: &planners::Vec3| -> [(String, Cell); 3] { [f(x.name, v.x), f(y.name, v.y), f(z.name, v.z)] };
+            let mut row: Row = vec![(S::PLANNER.name.into(), Cell::Str(run.planner.clone()))];
+            row.extend(id.sweep.clone());
+            row.push((S::RUN.name.into(), Cell::I64(id.run as i64)));
+            row.extend([
+                (S::SEED.name.into(), Cell::I64(run.seed as i64)),
+                (T::STEP.name.into(), Cell::I64(r.step as i64)),
+                f(T::TIME_S.name, r.time_s),
+                (T::UAV.name.into(), Cell::I64(r.uav as i64 + 1)),
+            ]);
+            row.extend(v3([T::P_X, T::P_Y, T::P_Z], &r.state.p));
+            row.extend(v3([T::V_X, T::V_Y, T::V_Z], &r.state.v));
+            row.extend(v3([T::A_X, T::A_Y, T::A_Z], &r.input));
+            row.extend([
+                (T::INPUT_SATURATED.name.into(), Cell::Bool(r.input_saturated)),
+                f(T::PHI_C_RAD.name, r.phi_c),
+                f(T::THETA_C_RAD.name, r.theta_c),
+                f(T::COMPUTE_TIME_S.name, r.compute_time_s),
+                (T::JOINT_TIMING.name.into(), Cell::Bool(r.joint_timing)),
+                f(T::SOLVER_TIME_S.name, r.solver_time_s),
+                f(T::STEP_WALL_TIME_S.name, r.step_wall_time_s),
+                (T::ITERATIONS.name.into(), Cell::I64(r.iterations as i64)),
+                (T::STATUS.name.into(), Cell::Str(r.status.as_str().into())),
+                f(T::OBJECTIVE.name, r.objective),
+                f(T::TRAJECTORY_COST.name, r.trajectory_cost),
+                f(T::JOINT_PLAN_COST.name, r.joint_plan_cost),
+                f(T::PLANAR_TRAJECTORY_COST.name, r.planar_trajectory_cost),
+                f(T::J_TGT.name, r.parts.target),
+                f(T::J_FORM.name, r.parts.formation),
+                f(T::J_CTRL.name, r.parts.control),
+                f(T::MIN_OBSTACLE_DISTANCE.name, r.min_obstacle_distance),
+                f(T::MIN_NEIGHBOUR_DISTANCE.name, r.min_neighbour_distance),
+                (T::OBSTACLE_DISTANCES.name.into(), Cell::F64List(r.obstacle_distances.clone())),
+                (T::NEIGHBOUR_DISTANCES.name.into(), Cell::F64List(r.neighbour_distances.clone())),
+                (T::PRED_X.name.into(), Cell::F64List(r.prediction.iter().map(|p| p.x).collect())),
+                (T::PRED_Y.name.into(), Cell::F64List(r.prediction.iter().map(|p| p.y).collect())),
+                (T::PRED_Z.name.into(), Cell::F64List(r.prediction.iter().map(|p| p.z).collect())),
+            ]);
+            row
+        })
+        .collect()
+}
