@@ -285,8 +285,8 @@ fn programs_sha256(file: &Path, runs: &[RunSpec]) -> Result<Option<String>, Inpu
     }
     let mut text = String::new();
     for f in files {
-        let (_, sha) = crate::results::manifest::sha256_file(&f).map_err(|source| InputError::Io { file: f.clone(), source })?;
-        text += &format!("{}={sha}\n", f.display());
+        let bytes = std::fs::read(&f).map_err(|source| InputError::Io { file: f.clone(), source })?;
+        text += &format!("{}={}\n", f.display(), sha256_hex(&bytes));
     }
     Ok(Some(sha256_hex(text.as_bytes())))
 }
