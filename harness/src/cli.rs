@@ -252,7 +252,7 @@ fn dispatch(cmd: Command) -> Result<()> {
             }
             let Some(experiments) = experiments_dir(experiments)? else {
                 text += "experiments: no experiments/ folder here or in the source tree (--experiments DIR names one)\n";
-                return crate::stdout::print(&text);
+                return crate::platform::stdout::print(&text);
             };
             text += &format!("experiments in {}:\n", experiments.display());
             for f in crate::experiment::locate::toml_files(&experiments) {
