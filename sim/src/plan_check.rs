@@ -23,7 +23,7 @@ fn tol(scale: f64) -> f64 {
 fn within(name: &str, got: &Vec3, want: &Vec3, slack: &Vec3, scale: f64) -> Result<(), String> {
     for k in 0..3 {
         let d = (got[k] - want[k]).abs();
-        if !(d <= slack[k] + tol(scale)) {
+        if d.is_nan() || d > slack[k] + tol(scale) {
             return Err(format!("{name}[{k}] is {:e}, expected {:e} (off by {d:e})", got[k], want[k]));
         }
     }

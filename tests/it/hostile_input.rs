@@ -340,11 +340,11 @@ fn low_cases_give_clear_errors_or_correct_results() {
     let o = run_with(&["solve", "--instance", "/dev/zero"], Stdio::piped(), Duration::from_secs(60));
     assert_eq!(o.status.code(), Some(2), "{}", text(&o));
     assert!(String::from_utf8_lossy(&o.stderr).contains("/dev/zero") && String::from_utf8_lossy(&o.stderr).contains("MiB"), "{}", text(&o));
-    // list outside the repository: the planners, and no experiments folder is no error.
+    // list outside the repository: the planners, and the experiments of the source tree if found.
     let o = Command::new(BIN).arg("list").current_dir(d.path()).output().unwrap();
     assert_eq!(o.status.code(), Some(0), "{}", text(&o));
     assert!(
-        String::from_utf8_lossy(&o.stdout).contains("dnmpc") && String::from_utf8_lossy(&o.stdout).contains("experiments: none"),
+        String::from_utf8_lossy(&o.stdout).contains("dnmpc") && String::from_utf8_lossy(&o.stdout).contains("experiments"),
         "{}",
         text(&o)
     );

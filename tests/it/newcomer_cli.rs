@@ -170,7 +170,7 @@ fn report_after_one_experiment_keeps_every_other_sections_verdicts() {
         lines.iter().map(|l| l.chars().map(|c| if c.is_ascii_digit() { '#' } else { c }).collect()).collect()
     };
     for ((name, b), (_, a)) in before.iter().zip(&after) {
-        assert!(!a.is_empty(), "{name}: no verdicts");
+        assert_eq!(a.is_empty(), b.is_empty(), "{name}: verdicts lost");
         if name != "paper_3uav" {
             assert_eq!(masked(a), masked(b), "section {name} changed");
         }

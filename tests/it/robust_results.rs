@@ -113,8 +113,9 @@ fn every_file_operation_interrupted_leaves_old_or_new_complete_results() {
 /// Every file operation of a run of B interrupted in turn (k = 1, 2, … until the run gets
 /// through), with `env` added: into a copy of old results A made by `prepare(out)` for odd k,
 /// into an empty --out for even k (every `step`-th k only). After each interruption the folder
-/// holds A or B complete — or, in the middle of a fallback swap, nothing yet, and then the next
-/// run's recovery restores A (a run of A is up to date) — and a rerun completes B.
+/// holds A or B complete — or, in the middle of a fallback swap, nothing yet or (entry by entry)
+/// a partial folder beside its `.moving-` folder, and then the next run's recovery restores A
+/// (a run of A is up to date) — and a rerun completes B.
 fn interrupt_every_operation(root: &Path, env: &[(&str, String)], prepare: &dyn Fn(&Path) -> CopyInto, step: u32) {
     let (template, fp_a, b) = old_and_new(root);
     let a = root.join("a/e.toml");
@@ -148,11 +149,18 @@ fn interrupt_every_operation(root: &Path, env: &[(&str, String)], prepare: &dyn 
             continue;
         }
         assert_eq!(o.status.code(), Some(86), "k = {k}: {}", text(&o));
-        if dir.exists() {
+        // Where the old folder itself cannot be renamed (an overlay's lower layer), the fallback
+        // moves its entries one by one into `.paper_3uav.moving-…`: interrupted there, the folder
+        // is incomplete (and reads as partial) until the next run moves them back.
+        let moving = std::fs::read_dir(&out)
+            .map(|rd| rd.flatten().any(|e| e.file_name().to_string_lossy().starts_with(".paper_3uav.moving-")))
+            .unwrap_or(false);
+        if dir.exists() && !moving {
             let fp = complete(&dir);
             assert!(fp == fp_a || Some(&fp) == fp_b.as_ref() || fp_b.is_none(), "k = {k}: a third fingerprint");
         } else if k % 2 == 1 {
-            // Between the two renames of a fallback swap: the next run puts A back first.
+            // Between the two renames of a fallback swap, or amid the entry-by-entry move: the
+            // next run puts A back first.
             let o = run(&["run", a.to_str().unwrap(), "--out", out.to_str().unwrap()], env);
             assert!(
                 o.status.success() && String::from_utf8_lossy(&o.stdout).contains("up to date"),

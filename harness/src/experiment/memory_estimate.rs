@@ -5,10 +5,8 @@
 //! The estimate is Σ over runs of steps × UAVs × bytes per UAV-step, with steps = time cap / Δ
 //! (the most a run can fly). Bytes per UAV-step: the record itself, and with
 //! `record_predictions` its N + 1 predicted positions and its obstacle and neighbour distance
-//! lists, times [`TABLE_FACTOR`] for the step table built from the records at the end.
-//! [`MEASURED_BYTES_PER_UAV_STEP`] is what `tests/hostile_input.rs` measures on this machine
-//! for the paper scenario (its summary's peak RSS over a serial sweep), which the formula is
-//! checked against.
+//! lists, times [`TABLE_FACTOR`] for the step table built from the records at the end. The
+//! formula follows the record layout; it is not fitted to a measured peak RSS.
 
 use super::RunSpec;
 use sim::records::StepRecord;
@@ -17,8 +15,6 @@ use sim::records::StepRecord;
 pub const MAX_SHARE_OF_RAM: f64 = 0.5;
 /// Building the step table (columns, list columns, Parquet bytes) about doubles the records.
 pub const TABLE_FACTOR: f64 = 2.0;
-/// Measured on the paper scenario (3 UAVs, N = 20 stages, 6 obstacles) with predictions kept.
-pub const MEASURED_BYTES_PER_UAV_STEP: f64 = 1900.0;
 
 /// Estimated peak bytes per UAV-step of one run.
 pub fn bytes_per_uav_step(run: &RunSpec, record_predictions: bool) -> f64 {

@@ -2,7 +2,6 @@
 //! values it takes (one run per value).
 
 use crate::columns::summary as S;
-use planners::error::read_file;
 use planners::{FieldError, InputError, Scenario};
 use serde::Deserialize;
 use sim::cell::Cell;

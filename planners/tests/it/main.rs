@@ -2,8 +2,8 @@
 //! test binary per crate keeps the link count low: each `tests/*.rs` file would be its own
 //! binary linking the crate's whole dependency tree.
 
-mod common;
 mod backend_agreement;
+mod common;
 mod exact_hessian;
 mod ipopt_hs071;
 mod native_objective_baseline;

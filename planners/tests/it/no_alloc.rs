@@ -8,7 +8,6 @@ use planners::solver::{Native, Settings};
 
 use crate::common::counting_alloc::{allocations, solve_allocations_on_paper_instances};
 
-
 #[test]
 fn counter_sees_allocations() {
     let n = allocations(|| {

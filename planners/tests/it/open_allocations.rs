@@ -8,8 +8,7 @@
 
 use planners::open_panoc::{OpenSettings, Panoc};
 
-use crate::common::counting_alloc::{solve_allocations_on_paper_instances};
-
+use crate::common::counting_alloc::solve_allocations_on_paper_instances;
 
 #[test]
 fn open_solve_allocates_at_most_opens_one_workspace_on_the_paper_instances() {

@@ -2,9 +2,9 @@
 //! test binary per crate keeps the link count low: each `tests/*.rs` file would be its own
 //! binary linking the crate's whole dependency tree.
 
-mod common;
 mod baselines;
 mod closed_loop;
+mod common;
 mod external_apf_law;
 mod external_faults;
 mod external_planner;

@@ -36,8 +36,13 @@ fn broken(reached: bool, sep: f64, obs: f64) -> Vec<&'static str> {
 fn sensitivity(t: &SummaryTable) -> Verdict {
     let (planners, scenarios, reached, outcome) = (t.strs("planner"), t.strs("scenario"), t.strs("reached"), t.strs("outcome"));
     let col = |c: &str| t.f64s(c);
-    let (sep, obs, tm, tx, tf) =
-        (col("min_inter_uav_distance"), col("min_obstacle_distance"), col("tracking_error_mean_m"), col("tracking_error_max_m"), col("t_final_s"));
+    let (sep, obs, tm, tx, tf) = (
+        col("min_inter_uav_distance"),
+        col("min_obstacle_distance"),
+        col("tracking_error_mean_m"),
+        col("tracking_error_max_m"),
+        col("t_final_s"),
+    );
     let variant = |k: usize| scenarios[k].strip_prefix("flight_3uav_").unwrap_or("nominal").to_string();
     let mut table = String::from(
         "| variant | planner | reached | outcome | t_final (s) | min inter-UAV (ξ_pr 0.2) | min obstacle (radius 0.4) | tracking error mean / max (mm) | guarantees broken |\n|---|---|---|---|---|---|---|---|---|\n",
@@ -94,7 +99,8 @@ fn sensitivity(t: &SummaryTable) -> Verdict {
     let min_sep = sep.iter().copied().fold(f64::INFINITY, f64::min);
     claims.push(holds(min_sep >= XI_PR, |y| format!("Inter-UAV distance ≥ 0.2 on every variant: {y} (min {}).", fmt_num(min_sep))));
     let min_obs = obs.iter().copied().fold(f64::INFINITY, f64::min);
-    claims.push(holds(min_obs >= OBSTACLE_RADIUS, |y| format!("Obstacle distance ≥ 0.4 on every variant: {y} (min {}).", fmt_num(min_obs))));
+    claims
+        .push(holds(min_obs >= OBSTACLE_RADIUS, |y| format!("Obstacle distance ≥ 0.4 on every variant: {y} (min {}).", fmt_num(min_obs))));
     Verdict {
         paper: "(beyond the paper: Section 4.2 reports one flight and no error budget. Each row changes one effect of flight_3uav's \
                 Crazyflie plant: thrust map scale, battery sag without the firmware's compensation, downwash off, motion-capture noise × 5.)"
