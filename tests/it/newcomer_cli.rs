@@ -161,7 +161,16 @@ fn report_after_one_experiment_keeps_every_other_sections_verdicts() {
     assert!(o.status.success(), "{}", text(&o));
     assert!(stderr(&o).contains("kept the section `flight_sim`"), "{}", text(&o));
     let now = std::fs::read_to_string(results.join("REPORT.md")).unwrap();
-    assert!(!now.contains("Partial results") && !now.contains("No results yet"), "{now}");
+    assert!(!now.contains("Partial results"), "{now}");
+    // Only an experiment that has no committed results folder may lack results.
+    let uncommitted = std::fs::read_dir(&exps)
+        .unwrap()
+        .flatten()
+        .map(|e| e.path())
+        .filter(|p| p.extension().is_some_and(|x| x == "toml"))
+        .filter(|p| !root().join("results").join(p.file_stem().unwrap()).is_dir())
+        .count();
+    assert_eq!(now.matches("No results yet").count(), uncommitted, "{now}");
     let (before, after) = (verdicts(&committed), verdicts(&now));
     assert_eq!(before.iter().map(|s| &s.0).collect::<Vec<_>>(), after.iter().map(|s| &s.0).collect::<Vec<_>>());
     // Numbers masked: a claim of another section may cite the rerun experiment's timing (e.g.
