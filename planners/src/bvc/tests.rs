@@ -3,18 +3,10 @@ use crate::planner::NeighbourInfo;
 
 #[test]
 fn a_uav_at_its_goal_stays_there() {
-    let mut s = crate::testing::scenario("paper_3uav.toml");
-    s.uavs.truncate(1);
-    s.obstacles.clear();
-    s.uavs[0].position = s.uavs[0].target_position;
-    let mut p = Bvc::new(&s, BvcParams::default()).unwrap();
-    let states = [UavState { p: s.uavs[0].position, v: Vec3::zeros() }];
-    let nb: Vec<Vec<NeighbourInfo>> = vec![Vec::new()];
-    let obs = Observation { step: 0, time_s: 0.0, states: &states, obstacles: &[], neighbours: &nb };
-    let plan = p.plan(&obs).remove(0);
+    let (plan, state) = crate::testing::plan_at_goal(|s| Bvc::new(s, BvcParams::default()).unwrap());
     assert_eq!(plan.status, SolveStatus::Converged);
     assert!(plan.input.norm() < 1e-6, "{:?}", plan.input);
-    assert!(plan.prediction.p.iter().all(|x| (x - states[0].p).norm() < 1e-6));
+    assert!(plan.prediction.p.iter().all(|x| (x - state.p).norm() < 1e-6));
 }
 
 #[test]

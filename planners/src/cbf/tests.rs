@@ -1,17 +1,8 @@
 use super::*;
-use crate::planner::NeighbourInfo;
 
 #[test]
 fn a_uav_at_its_goal_stays_there() {
-    let mut s = crate::testing::scenario("paper_3uav.toml");
-    s.uavs.truncate(1);
-    s.obstacles.clear();
-    s.uavs[0].position = s.uavs[0].target_position;
-    let mut p = Cbf::new(&s, CbfParams::default()).unwrap();
-    let states = [UavState { p: s.uavs[0].position, v: Vec3::zeros() }];
-    let nb: Vec<Vec<NeighbourInfo>> = vec![Vec::new()];
-    let obs = Observation { step: 0, time_s: 0.0, states: &states, obstacles: &[], neighbours: &nb };
-    let plan = p.plan(&obs).remove(0);
+    let (plan, _) = crate::testing::plan_at_goal(|s| Cbf::new(s, CbfParams::default()).unwrap());
     assert_eq!(plan.status, SolveStatus::Converged);
     assert!(plan.input.norm() < 1e-6, "{:?}", plan.input);
 }

@@ -1,5 +1,4 @@
 use super::*;
-use crate::planner::NeighbourInfo;
 
 #[test]
 fn the_polygon_circumscribes_the_safety_circle() {
@@ -41,15 +40,7 @@ fn without_conflict_the_velocity_is_the_preferred_one() {
 
 #[test]
 fn a_uav_at_its_goal_stays_there() {
-    let mut s = crate::testing::scenario("paper_3uav.toml");
-    s.uavs.truncate(1);
-    s.obstacles.clear();
-    s.uavs[0].position = s.uavs[0].target_position;
-    let mut p = Orca::new(&s, OrcaParams::default()).unwrap();
-    let states = [UavState { p: s.uavs[0].position, v: Vec3::zeros() }];
-    let nb: Vec<Vec<NeighbourInfo>> = vec![Vec::new()];
-    let obs = Observation { step: 0, time_s: 0.0, states: &states, obstacles: &[], neighbours: &nb };
-    let plan = p.plan(&obs).remove(0);
+    let (plan, state) = crate::testing::plan_at_goal(|s| Orca::new(s, OrcaParams::default()).unwrap());
     assert_eq!(plan.input, Vec3::zeros());
-    assert!(plan.prediction.p.iter().all(|x| (x - states[0].p).norm() < 1e-12));
+    assert!(plan.prediction.p.iter().all(|x| (x - state.p).norm() < 1e-12));
 }

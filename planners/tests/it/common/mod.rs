@@ -2,4 +2,5 @@
 #![allow(dead_code)]
 
 pub mod counting_alloc;
+#[cfg(feature = "ipopt")]
 pub mod hs071;
