@@ -12,11 +12,13 @@ use crate::results::entry::{RunEntry, RunIdentity};
 use crate::results::manifest::{self, Manifest, RunInfo};
 use crate::results::output::write_results;
 use crate::results::shard::Shard;
+use crate::results::step_table::RunSteps;
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use rayon::prelude::*;
-use sim::metrics::Summary;
+use sim::metrics::{RunTally, Summary};
+use sim::records::StepRecord;
 use sim::registry;
-use sim::runner::{run, Observer, Quiet, RunOptions};
+use sim::runner::{run, Keep, Observer, RunOptions};
 use std::path::{Path, PathBuf};
 use std::sync::Mutex;
 use std::time::{Duration, Instant};
@@ -109,27 +111,81 @@ impl Observer for InstanceDump {
     }
 }
 
-/// One run from its spec.
+/// What a run's observer does with each step: the summary's tally and the run's share of
+/// steps.parquet take its records as they are made, so that they need not stay in memory; and,
+/// if asked, the planner's NLP instances are dumped.
+struct RunStream<'s> {
+    tally: RunTally<'s>,
+    steps: RunSteps,
+    dump: Option<InstanceDump>,
+}
+
+impl Observer for RunStream<'_> {
+    fn planned(&mut self, step: usize, planner: &dyn planners::Planner) -> sim::Result<()> {
+        match &mut self.dump {
+            Some(d) => d.planned(step, planner),
+            None => Ok(()),
+        }
+    }
+
+    fn recorded(&mut self, step: &[StepRecord]) -> sim::Result<()> {
+        self.tally.push_step(step).map_err(sim::Error::io("spilling a run's compute times"))?;
+        self.steps.push_step(step).map_err(|e| sim::Error::Run(e.to_string()))
+    }
+}
+
+/// What one run leaves: its entry (the records it kept), its summary and its steps' part files.
+struct RunResult {
+    entry: RunEntry,
+    summary: Summary,
+    step_parts: Vec<PathBuf>,
+    wall_s: f64,
+}
+
+/// Which records a run keeps in memory: every UAV's when its figures draw them all or its
+/// trajectories are exported, otherwise only those of the UAVs its figures draw
+/// ([`crate::render::figures::budget::shown_uavs`]).
+fn keep(n_uavs: usize, export_trajectories: bool) -> Keep {
+    if export_trajectories || n_uavs <= crate::render::figures::budget::MAX_UAV_SERIES {
+        Keep::All
+    } else {
+        Keep::Uavs(crate::render::figures::budget::shown_uavs(n_uavs))
+    }
+}
+
+/// One run from its spec, its steps written into the staging folder `stage`.
 fn run_one(
     k: usize,
     spec: &RunSpec,
     ctx: &planners::BuildContext,
+    stage: &Path,
     dump: Option<(usize, PathBuf)>,
-    record_predictions: bool,
-    max_wall_s: Option<f64>,
-) -> Result<(RunEntry, f64)> {
+    exp: &Experiment,
+) -> Result<RunResult> {
     // The run's own folder for logs (an external planner's stderr), created by whoever writes one.
     let ctx = planners::BuildContext { run_dir: ctx.run_dir.as_ref().map(|d| d.join(format!("{}_{k}", spec.label))), ..ctx.clone() };
     let mut planner =
         registry::build(&spec.kind, &spec.scenario, &spec.params, &ctx).map_err(|e| Error::Run(format!("{}: {}", spec.label, e)))?.planner;
-    let opts = RunOptions { seed: spec.seed, comm: spec.comm, record_predictions, max_wall_s };
-    let t0 = Instant::now();
-    let record = match dump {
-        Some((every, dir)) => run(&spec.scenario, planner.as_mut(), &spec.label, &opts, &mut InstanceDump { every, dir })?,
-        None => run(&spec.scenario, planner.as_mut(), &spec.label, &opts, &mut Quiet)?,
+    let n = spec.scenario.n_uavs();
+    let opts = RunOptions {
+        seed: spec.seed,
+        comm: spec.comm,
+        record_predictions: exp.record_predictions,
+        max_wall_s: exp.max_run_wall_s,
+        keep: keep(n, exp.export_trajectories),
     };
+    let identity = crate::results::rows::step_identity(&spec.label, k, spec.sweep.clone(), spec.seed, spec.family.as_ref());
+    let mut stream = RunStream {
+        tally: RunTally::new(&spec.scenario, n, spec.scenario.horizon.control_period_s),
+        steps: RunSteps::new(stage, k, identity),
+        dump: dump.map(|(every, dir)| InstanceDump { every, dir }),
+    };
+    let t0 = Instant::now();
+    let record = run(&spec.scenario, planner.as_mut(), &spec.label, &opts, &mut stream)?;
     let identity = RunIdentity { run: k, sweep: spec.sweep.clone(), peak_rss_bytes: crate::platform::rss::peak_rss_bytes() };
-    Ok((RunEntry { identity, record }, t0.elapsed().as_secs_f64()))
+    let summary = stream.tally.finish(&record).map_err(Error::io("reading a run's spilled compute times"))?;
+    let step_parts = stream.steps.finish()?;
+    Ok(RunResult { entry: RunEntry { identity, record }, summary, step_parts, wall_s: t0.elapsed().as_secs_f64() })
 }
 
 /// The indices of the runs of `exp` that a run with `shard` flies, in order (the order of
@@ -154,7 +210,11 @@ pub fn execute(exp: &Experiment, opts: &ExecuteOptions) -> Result<Outcome> {
     crate::results::paths::check_out_dir("--out", &opts.out)?;
     let specs: Vec<&RunSpec> = selected.iter().map(|(_, r)| *r).collect();
     if let Some(ram) = crate::experiment::memory_estimate::total_ram() {
-        crate::experiment::memory_estimate::check(&specs, exp.record_predictions, ram)
+        let kept = |r: &RunSpec| match keep(r.scenario.n_uavs(), exp.export_trajectories) {
+            Keep::All => r.scenario.n_uavs(),
+            Keep::Uavs(u) => u.len(),
+        };
+        crate::experiment::memory_estimate::check(&specs, &kept, exp.record_predictions, ram)
             .map_err(|e| Error::Input(planners::InputError::field(&exp.file, planners::FieldError::new("experiment", e))))?;
     }
     let read_only_check = !opts.force && opts.dump_instances.is_none();
@@ -181,8 +241,8 @@ pub fn execute(exp: &Experiment, opts: &ExecuteOptions) -> Result<Outcome> {
     };
     let done = Mutex::new(());
     let build_context = planners::BuildContext { run_dir: Some(stage.path().join("logs")), ..Experiment::build_context(&exp.file) };
-    let body = |(k, spec): (usize, &RunSpec)| -> Result<(RunEntry, f64)> {
-        let r = run_one(k, spec, &build_context, dump(k, spec), exp.record_predictions, exp.max_run_wall_s);
+    let body = |(k, spec): (usize, &RunSpec)| -> Result<RunResult> {
+        let r = run_one(k, spec, &build_context, stage.path(), dump(k, spec), exp);
         let _g = done.lock();
         progress.bar.inc(1);
         progress.tick(&spec.label);
@@ -195,7 +255,7 @@ pub fn execute(exp: &Experiment, opts: &ExecuteOptions) -> Result<Outcome> {
     } else {
         None
     };
-    let (results, isolation): (Vec<Result<(RunEntry, f64)>>, _) = match pool {
+    let (results, isolation): (Vec<Result<RunResult>>, _) = match pool {
         Some((pool, isolation)) => (pool.install(|| selected.par_iter().map(|(k, s)| body((*k, *s))).collect()), isolation),
         None => (selected.iter().map(|(k, s)| body((*k, *s))).collect(), crate::platform::cpu_pinning::Isolation::serial()),
     };
@@ -203,8 +263,12 @@ pub fn execute(exp: &Experiment, opts: &ExecuteOptions) -> Result<Outcome> {
     let mut runs = Vec::with_capacity(results.len());
     let mut identities = Vec::with_capacity(results.len());
     let mut infos = Vec::with_capacity(results.len());
+    let mut summaries = Vec::with_capacity(results.len());
+    let mut step_parts = Vec::with_capacity(results.len());
     for ((_, spec), r) in selected.iter().zip(results) {
-        let (RunEntry { identity, record }, wall) = r?;
+        let RunResult { entry: RunEntry { identity, record }, summary, step_parts: parts, wall_s: wall } = r?;
+        summaries.push(summary);
+        step_parts.push(parts);
         infos.push(RunInfo {
             planner: spec.label.clone(),
             kind: spec.kind.clone(),
@@ -247,7 +311,7 @@ pub fn execute(exp: &Experiment, opts: &ExecuteOptions) -> Result<Outcome> {
     };
     let scenarios: Vec<_> = selected.iter().map(|(_, r)| r.scenario.clone()).collect();
     let families: Vec<_> = selected.iter().map(|(_, r)| r.family.clone()).collect();
-    let summaries = write_results(stage.path(), &exp.name, &exp.description, &scenarios, &identities, &runs, &families)?;
+    write_results(stage.path(), &exp.name, &exp.description, &scenarios, &identities, &summaries, &step_parts, &families)?;
     crate::render::experiment_figures::write(stage.path(), exp, &scenarios, &identities, &runs, &summaries)?;
     if exp.family.is_some() {
         let rows = crate::results::output::summary_rows(&identities, &summaries, &families);

@@ -40,7 +40,9 @@ pub struct NeighbourInfo {
     /// Index of the sending UAV.
     pub id: usize,
     /// Its predicted trajectory p̂_j(τ_q | t), re-indexed to the receiver's current time.
-    pub trajectory: Trajectory,
+    /// Shared: every receiver of an undelayed broadcast holds the sender's one copy (in a
+    /// swarm of 10⁵ UAVs with ~24 neighbours each, a copy per receiver was 3.6 GB a step).
+    pub trajectory: std::sync::Arc<Trajectory>,
     /// How old the broadcast is (s): 0 without delay or loss.
     pub age_s: f64,
 }

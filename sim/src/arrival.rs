@@ -1,42 +1,80 @@
 //! How the swarm got to its targets: makespan and path length over the straight line, the
 //! two figures the multi-robot benchmarks report beside the success rate.
 
-use crate::samples::Sample;
-use planners::Vec3;
+use planners::{UavState, Vec3};
 
-/// The time the last UAV first came within `tolerance_m` of its target (the same test as the
-/// runner's `reached`), over the samples; `None` when the run did not reach its targets. It can
-/// be earlier than `t_final_s`: the run ends only when every UAV is within the tolerance at
-/// once, and one that arrived may have drifted out again meanwhile.
-pub fn makespan_s(samples: &[Sample], targets: &[Vec3], tolerance_m: f64, reached: bool) -> Option<f64> {
-    if !reached {
-        return None;
-    }
-    let first_arrival =
-        |i: usize| samples.iter().find(|s| (s.states[i].p - targets[i]).norm() < tolerance_m).map_or(f64::NAN, |s| s.time_s);
-    Some((0..targets.len()).map(first_arrival).fold(f64::NEG_INFINITY, f64::max))
+/// Makespan and path lengths, taken sample by sample (the runner's samples: every step's start,
+/// then the final state), so that a run need not keep its positions.
+#[derive(Debug, Clone)]
+pub struct Arrival {
+    targets: Vec<Vec3>,
+    tolerance_m: f64,
+    /// When each UAV first came within the tolerance of its target (NaN: not yet).
+    first_arrival_s: Vec<f64>,
+    start: Vec<Vec3>,
+    last: Vec<Vec3>,
+    flown_m: Vec<f64>,
 }
 
-/// Mean over UAVs of (length of the polyline through the UAV's sampled positions ÷ the
-/// straight-line distance from its start to its target). A UAV that starts within
-/// `tolerance_m` of its target has no meaningful ratio and is left out; NaN if every UAV is.
-/// Over the whole run, arrived or not: a UAV that stopped short can score below 1.
-pub fn path_length_ratio(samples: &[Sample], targets: &[Vec3], tolerance_m: f64) -> f64 {
-    let Some(first) = samples.first() else { return f64::NAN };
-    let ratios = targets.iter().enumerate().filter_map(|(i, target)| {
-        let straight = (target - first.states[i].p).norm();
-        (straight >= tolerance_m).then(|| {
-            let flown: f64 = samples.windows(2).map(|w| (w[1].states[i].p - w[0].states[i].p).norm()).sum();
-            flown / straight
-        })
-    });
-    crate::descriptive::mean(ratios)
+impl Arrival {
+    pub fn new(targets: &[Vec3], tolerance_m: f64) -> Self {
+        Self {
+            targets: targets.to_vec(),
+            tolerance_m,
+            first_arrival_s: vec![f64::NAN; targets.len()],
+            start: Vec::new(),
+            last: Vec::new(),
+            flown_m: vec![0.0; targets.len()],
+        }
+    }
+
+    /// Takes the next sample, in time order.
+    pub fn push(&mut self, time_s: f64, states: &[UavState]) {
+        for (i, (u, t)) in states.iter().zip(&self.targets).enumerate() {
+            if self.first_arrival_s[i].is_nan() && (u.p - t).norm() < self.tolerance_m {
+                self.first_arrival_s[i] = time_s;
+            }
+        }
+        if self.start.is_empty() {
+            self.start = states.iter().map(|u| u.p).collect();
+        } else {
+            for ((f, prev), u) in self.flown_m.iter_mut().zip(&self.last).zip(states) {
+                *f += (u.p - prev).norm();
+            }
+        }
+        self.last.clear();
+        self.last.extend(states.iter().map(|u| u.p));
+    }
+
+    /// The time the last UAV first came within `tolerance_m` of its target (the same test as
+    /// the runner's `reached`), over the samples; `None` when the run did not reach its
+    /// targets. It can be earlier than `t_final_s`: the run ends only when every UAV is within
+    /// the tolerance at once, and one that arrived may have drifted out again meanwhile.
+    pub fn makespan_s(&self, reached: bool) -> Option<f64> {
+        reached.then(|| self.first_arrival_s.iter().copied().fold(f64::NEG_INFINITY, f64::max))
+    }
+
+    /// Mean over UAVs of (length of the polyline through the UAV's sampled positions ÷ the
+    /// straight-line distance from its start to its target). A UAV that starts within
+    /// `tolerance_m` of its target has no meaningful ratio and is left out; NaN if every UAV
+    /// is, or without samples. Over the whole run, arrived or not: a UAV that stopped short can
+    /// score below 1.
+    pub fn path_length_ratio(&self) -> f64 {
+        if self.start.is_empty() {
+            return f64::NAN;
+        }
+        let ratios = self.targets.iter().enumerate().filter_map(|(i, target)| {
+            let straight = (target - self.start[i]).norm();
+            (straight >= self.tolerance_m).then(|| self.flown_m[i] / straight)
+        });
+        crate::descriptive::mean(ratios)
+    }
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
-    use planners::UavState;
+    use crate::samples::Sample;
 
     /// Two UAVs at x(t): one flies 0 → 2 m at 0.5 m/s and overshoots to 2.1 m before settling
     /// back at 2 m; the other starts on its target and stays.
@@ -63,15 +101,20 @@ mod tests {
     #[test]
     fn makespan_and_path_ratio_of_a_straight_flight() {
         let (s, targets) = flight();
+        let of = |s: &[Sample], targets: &[Vec3]| {
+            let mut a = Arrival::new(targets, 0.04);
+            s.iter().for_each(|x| a.push(x.time_s, &x.states));
+            a
+        };
         // First within 0.04 m of x = 2 at the first sample with 0.5·t > 1.96, t = 4.0 s.
-        let m = makespan_s(&s, &targets, 0.04, true).unwrap();
+        let m = of(&s, &targets).makespan_s(true).unwrap();
         assert!((m - 4.0).abs() < 1e-9, "{m}");
-        assert_eq!(makespan_s(&s, &targets, 0.04, false), None);
+        assert_eq!(of(&s, &targets).makespan_s(false), None);
         // Flown 2.0 + 0.1 out + 0.1 back = 2.2 m over 2 m; the UAV on its target is left out.
-        let r = path_length_ratio(&s, &targets, 0.04);
+        let r = of(&s, &targets).path_length_ratio();
         assert!((r - 1.1).abs() < 1e-9, "{r}");
-        assert!(path_length_ratio(&s[..1], &targets, 0.04).abs() < 1e-12);
+        assert!(of(&s[..1], &targets).path_length_ratio().abs() < 1e-12);
         let at_start = [s[0].states[0].p, s[0].states[1].p];
-        assert!(path_length_ratio(&s, &at_start, 0.04).is_nan());
+        assert!(of(&s, &at_start).path_length_ratio().is_nan());
     }
 }

@@ -159,14 +159,14 @@ impl Communication {
                     .map(|&j| {
                         let got = &self.received[i];
                         let (tb, traj) = match got.binary_search_by_key(&j, |e| e.0) {
-                            Ok(k) => (got[k].1, (*got[k].2).clone()),
+                            Ok(k) => (got[k].1, got[k].2.clone()),
                             Err(_) => {
                                 let s = self.initial[j];
-                                (0.0, Trajectory::hover(s.p, s.v, self.stages, self.h))
+                                (0.0, Arc::new(Trajectory::hover(s.p, s.v, self.stages, self.h)))
                             }
                         };
                         let age_s = t - tb;
-                        let trajectory = if age_s.abs() < 1e-12 { traj } else { traj.aged(age_s) };
+                        let trajectory = if age_s.abs() < 1e-12 { traj } else { Arc::new(traj.aged(age_s)) };
                         NeighbourInfo { id: j, trajectory, age_s }
                     })
                     .collect()

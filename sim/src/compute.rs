@@ -7,8 +7,8 @@
 //! (`planners::Plan::replanned`); their near-zero compute time enters the duty, where it is
 //! real, but not the per-replan statistics, where it would stand for a solve that never ran.
 
-use crate::descriptive::{mean, percentile};
-use crate::records::RunRecord;
+use crate::order_statistics::ValueColumn;
+use crate::records::StepRecord;
 
 /// A run's compute profile (the summary's per-replan and duty columns).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -27,17 +27,37 @@ pub struct ComputeProfile {
     pub duty: f64,
 }
 
-/// The compute profile of `run`.
-pub fn profile(run: &RunRecord) -> ComputeProfile {
-    let mut planned: Vec<f64> = run.records.iter().filter(|r| r.replanned).map(|r| r.compute_time_s).collect();
-    planned.sort_by(f64::total_cmp);
-    let total: f64 = run.records.iter().map(|r| r.compute_time_s).sum();
-    let flight = run.t_final_s * run.n_uavs as f64;
-    ComputeProfile {
-        replans: planned.len(),
-        per_replan_mean_s: mean(planned.iter().copied()),
-        per_replan_p99_s: percentile(&planned, 99.0),
-        per_replan_max_s: planned.last().copied().unwrap_or(f64::NAN),
-        duty: if flight > 0.0 { total / flight } else { f64::NAN },
+/// The compute profile, taken record by record.
+#[derive(Debug, Default)]
+pub struct ComputeTally {
+    planned: ValueColumn,
+    total_s: f64,
+}
+
+impl ComputeTally {
+    /// A tally whose per-replan column spills after `limit` values ([`ValueColumn::with_limit`]).
+    pub fn with_limit(limit: usize) -> Self {
+        Self { planned: ValueColumn::with_limit(limit), total_s: 0.0 }
+    }
+
+    pub fn push(&mut self, r: &StepRecord) -> std::io::Result<()> {
+        self.total_s += r.compute_time_s;
+        if r.replanned {
+            self.planned.push(r.compute_time_s)?;
+        }
+        Ok(())
+    }
+
+    /// The profile of a run of `n_uavs` UAVs over `t_final_s` of flight.
+    pub fn profile(self, t_final_s: f64, n_uavs: usize) -> std::io::Result<ComputeProfile> {
+        let flight = t_final_s * n_uavs as f64;
+        let planned = self.planned.stats()?;
+        Ok(ComputeProfile {
+            replans: planned.count,
+            per_replan_mean_s: planned.mean,
+            per_replan_p99_s: planned.p99,
+            per_replan_max_s: planned.max,
+            duty: if flight > 0.0 { self.total_s / flight } else { f64::NAN },
+        })
     }
 }

@@ -9,8 +9,7 @@
 //! `deadlock_time_s` column. A stall that ends before the run does is not a deadlock: the UAVs
 //! got going again.
 
-use crate::samples::Sample;
-use planners::Vec3;
+use planners::{UavState, Vec3};
 
 /// 0.05 m/s: an eighth of the paper's velocity bound (0.4 m/s per axis), and at most 10 cm
 /// covered over [`DEADLOCK_HOLD_S`] — a UAV this slow for that long is not on its way.
@@ -20,28 +19,54 @@ pub const DEADLOCK_SPEED_M_S: f64 = 0.05;
 /// replanning periods, so that a planner that pauses to replan is not taken for stuck.
 pub const DEADLOCK_HOLD_S: f64 = 2.0;
 
-/// Whether the sample is stuck (module documentation).
-fn stuck(s: &Sample, targets: &[Vec3], tolerance_m: f64) -> bool {
-    let mut away = s.states.iter().zip(targets).filter(|(u, t)| (u.p - *t).norm() >= tolerance_m).peekable();
+/// Whether a sample is stuck (module documentation).
+fn stuck(states: &[UavState], targets: &[Vec3], tolerance_m: f64) -> bool {
+    let mut away = states.iter().zip(targets).filter(|(u, t)| (u.p - *t).norm() >= tolerance_m).peekable();
     away.peek().is_some() && away.all(|(u, _)| u.v.norm() < DEADLOCK_SPEED_M_S)
 }
 
-/// t_d of a run that did not reach its targets (module documentation), `None` if it is not
-/// deadlocked.
-pub fn deadlock_time_s(samples: &[Sample], targets: &[Vec3], tolerance_m: f64, reached: bool) -> Option<f64> {
-    if reached {
-        return None;
+/// The stall at the end of a run, taken sample by sample in time order.
+#[derive(Debug, Clone)]
+pub struct Stall {
+    targets: Vec<Vec3>,
+    tolerance_m: f64,
+    /// The first sample of the unbroken run of stuck samples that reaches the latest one.
+    stuck_since_s: Option<f64>,
+    last_s: Option<f64>,
+}
+
+impl Stall {
+    pub fn new(targets: &[Vec3], tolerance_m: f64) -> Self {
+        Self { targets: targets.to_vec(), tolerance_m, stuck_since_s: None, last_s: None }
     }
-    let end = samples.last()?.time_s;
-    let first_stuck = samples.iter().rposition(|s| !stuck(s, targets, tolerance_m)).map_or(0, |k| k + 1);
-    let t_d = samples.get(first_stuck)?.time_s;
-    (end - t_d >= DEADLOCK_HOLD_S).then_some(t_d)
+
+    pub fn push(&mut self, time_s: f64, states: &[UavState]) {
+        if !stuck(states, &self.targets, self.tolerance_m) {
+            self.stuck_since_s = None;
+        } else if self.stuck_since_s.is_none() {
+            self.stuck_since_s = Some(time_s);
+        }
+        self.last_s = Some(time_s);
+    }
+
+    /// t_d of a run that did not reach its targets (module documentation), `None` if it is not
+    /// deadlocked.
+    pub fn deadlock_time_s(&self, reached: bool) -> Option<f64> {
+        let (t_d, end) = (self.stuck_since_s?, self.last_s?);
+        (!reached && end - t_d >= DEADLOCK_HOLD_S).then_some(t_d)
+    }
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
-    use planners::UavState;
+    use crate::samples::Sample;
+
+    fn deadlock_time_s(samples: &[Sample], targets: &[Vec3], tolerance_m: f64, reached: bool) -> Option<f64> {
+        let mut s = Stall::new(targets, tolerance_m);
+        samples.iter().for_each(|x| s.push(x.time_s, &x.states));
+        s.deadlock_time_s(reached)
+    }
 
     fn at(t: f64, ps: &[(f64, f64)]) -> Sample {
         Sample { time_s: t, states: ps.iter().map(|&(x, vx)| UavState { p: Vec3::new(x, 0.0, 1.0), v: Vec3::new(vx, 0.0, 0.0) }).collect() }

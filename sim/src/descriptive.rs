@@ -6,8 +6,13 @@ pub fn percentile(sorted: &[f64], pct: f64) -> f64 {
     if sorted.is_empty() {
         return f64::NAN;
     }
-    let rank = ((pct / 100.0) * sorted.len() as f64).ceil() as usize;
-    sorted[rank.clamp(1, sorted.len()) - 1]
+    sorted[percentile_rank(sorted.len(), pct)]
+}
+
+/// The 0-based index of the nearest-rank `pct` percentile among `n ≥ 1` sorted values.
+pub fn percentile_rank(n: usize, pct: f64) -> usize {
+    let rank = ((pct / 100.0) * n as f64).ceil() as usize;
+    rank.clamp(1, n) - 1
 }
 
 /// Median of sorted values.

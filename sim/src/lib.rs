@@ -20,6 +20,7 @@ pub mod external;
 pub mod formation_error;
 pub mod metrics;
 pub mod obstacle_proximity;
+pub mod order_statistics;
 pub mod outcome;
 pub mod plan_check;
 pub mod plant;

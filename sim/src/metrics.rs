@@ -3,11 +3,16 @@
 //! deadlock [`crate::deadlock`], makespan and path ratio [`crate::arrival`], compute per
 //! replan and duty [`crate::compute`]; this module gathers them into one [`Summary`].
 
-use crate::descriptive::{mean, median, percentile};
+use crate::arrival::Arrival;
+use crate::compute::ComputeTally;
+use crate::deadlock::Stall;
+use crate::descriptive::{mean, percentile};
+use crate::order_statistics::ValueColumn;
 use crate::outcome::{classify, Outcome, OutcomeFacts};
 use crate::records::{RunRecord, StepRecord};
 use crate::safety::{Grading, Safety, SafetySample};
-use crate::samples::samples;
+use crate::tracking::Tracker;
+use planners::cost::stage::CostParts;
 use planners::neighbours::min_pair_distance;
 use planners::{Scenario, Vec3};
 
@@ -96,116 +101,228 @@ pub struct Summary {
     pub failure: String,
 }
 
-/// Reduces a run to its summary row.
+/// Reduces a run that holds every UAV's record at every step to its summary row: the
+/// records fed to a [`RunTally`] step by step, as the runner's streaming observers do.
 pub fn summarize(run: &RunRecord, scenario: &Scenario) -> Summary {
-    let recs: &[StepRecord] = &run.records;
-    let dt = run.control_period_s;
-    let mut times: Vec<f64> = recs.iter().map(|r| r.compute_time_s).collect();
-    times.sort_by(f64::total_cmp);
-    let mut solver_times: Vec<f64> = recs.iter().map(|r| r.solver_time_s).filter(|t| !t.is_nan()).collect();
-    solver_times.sort_by(f64::total_cmp);
-    let formation = scenario.formation_offsets();
-    let samples = samples(run);
-    let mut min_obs = f64::INFINITY;
-    let mut min_sep = f64::INFINITY;
-    let (mut fe_sum, mut fe_n) = (0.0, 0usize);
-    let mut safety_samples = Vec::with_capacity(samples.len());
-    for s in &samples {
+    let mut tally = RunTally::new(scenario, run.n_uavs, run.control_period_s);
+    for step in run.records.chunks(run.n_uavs.max(1)) {
+        tally.push_step(step).expect("an in-memory column does not spill below its limit");
+    }
+    tally.finish(run).expect("an in-memory column does not spill below its limit")
+}
+
+/// The summary of a run, taken step by step, in memory bounded by the UAVs: the sums, minima
+/// and per-UAV state are kept; the per-UAV-step times, whose medians and percentiles are
+/// reported exactly, go to [`ValueColumn`]s that spill to disk past their limit; one scalar
+/// per step is kept for the wall times and the safety grading.
+#[derive(Debug)]
+pub struct RunTally<'s> {
+    scenario: &'s Scenario,
+    dt: f64,
+    formation: planners::scenario::FormationOffsets,
+    steps: usize,
+    times: ValueColumn,
+    solver_times: ValueColumn,
+    compute: ComputeTally,
+    wall: Vec<f64>,
+    safety_samples: Vec<SafetySample>,
+    min_obs: f64,
+    min_sep: f64,
+    fe_sum: f64,
+    fe_n: usize,
+    cost: (f64, usize),
+    joint_cost: (f64, usize),
+    planar_cost: (f64, usize),
+    iterations: (f64, usize),
+    accumulated_cost: f64,
+    control_effort: f64,
+    parts: CostParts,
+    solver_failures: usize,
+    saturated_inputs: usize,
+    unusable_steps: usize,
+    arrival: Arrival,
+    stall: Stall,
+    tracker: Tracker,
+}
+
+impl<'s> RunTally<'s> {
+    pub fn new(scenario: &'s Scenario, n_uavs: usize, control_period_s: f64) -> Self {
+        Self::with_limit(scenario, n_uavs, control_period_s, crate::order_statistics::IN_MEMORY_VALUES)
+    }
+
+    /// A tally whose time columns spill past `limit` values each (tests spill small runs).
+    pub fn with_limit(scenario: &'s Scenario, n_uavs: usize, control_period_s: f64, limit: usize) -> Self {
+        let targets: Vec<Vec3> = scenario.uavs.iter().map(|u| u.target_position).collect();
+        let tol = scenario.termination.tolerance_m;
+        Self {
+            scenario,
+            dt: control_period_s,
+            formation: scenario.formation_offsets(),
+            steps: 0,
+            times: ValueColumn::with_limit(limit),
+            solver_times: ValueColumn::with_limit(limit),
+            compute: ComputeTally::with_limit(limit),
+            wall: Vec::new(),
+            safety_samples: Vec::new(),
+            min_obs: f64::INFINITY,
+            min_sep: f64::INFINITY,
+            fe_sum: 0.0,
+            fe_n: 0,
+            cost: (0.0, 0),
+            joint_cost: (0.0, 0),
+            planar_cost: (0.0, 0),
+            iterations: (0.0, 0),
+            accumulated_cost: 0.0,
+            control_effort: 0.0,
+            parts: CostParts::default(),
+            solver_failures: 0,
+            saturated_inputs: 0,
+            unusable_steps: 0,
+            arrival: Arrival::new(&targets, tol),
+            stall: Stall::new(&targets, tol),
+            tracker: Tracker::new(n_uavs, control_period_s),
+        }
+    }
+
+    /// Takes one step's records, one per UAV in UAV order.
+    pub fn push_step(&mut self, step: &[StepRecord]) -> std::io::Result<()> {
+        let Some(first) = step.first() else { return Ok(()) };
+        let dt = self.dt;
+        let mut clearance = f64::INFINITY;
+        for r in step {
+            self.times.push(r.compute_time_s)?;
+            if !r.solver_time_s.is_nan() {
+                self.solver_times.push(r.solver_time_s)?;
+            }
+            self.compute.push(r)?;
+            self.min_obs = self.min_obs.min(r.min_obstacle_distance);
+            clearance = clearance.min(r.min_obstacle_clearance);
+            add(&mut self.cost, r.trajectory_cost);
+            add(&mut self.joint_cost, r.joint_plan_cost);
+            add(&mut self.planar_cost, r.planar_trajectory_cost);
+            add(&mut self.iterations, r.iterations as f64);
+            self.accumulated_cost += r.trajectory_cost * dt;
+            self.control_effort += r.input.norm_squared() * dt;
+            self.parts.add(&r.parts.scaled(dt));
+            self.solver_failures += usize::from(r.status.is_failure());
+            self.saturated_inputs += usize::from(r.input_saturated);
+            self.unusable_steps += usize::from(crate::outcome::is_unusable_plan(r.status));
+        }
+        self.wall.push(first.step_wall_time_s);
+        let states: Vec<planners::UavState> = step.iter().map(|r| r.state).collect();
+        self.sample(first.time_s, &states, clearance);
+        self.tracker.push_step(step, |_| {});
+        self.steps += 1;
+        Ok(())
+    }
+
+    /// One position sample: a step's start, or the final state.
+    fn sample(&mut self, time_s: f64, states: &[planners::UavState], clearance: f64) {
         // Exact, through the spatial grid: O(n) per sample for a swarm in formation.
-        let points: Vec<Vec3> = s.states.iter().map(|u| u.p).collect();
+        let points: Vec<Vec3> = states.iter().map(|u| u.p).collect();
         let sep = min_pair_distance(&points);
-        min_sep = min_sep.min(sep);
-        safety_samples.push(SafetySample { time_s: s.time_s, min_separation_m: sep, min_obstacle_clearance_m: f64::INFINITY });
-        crate::formation_error::add_sample_error(&s.states, &formation, &mut fe_sum, &mut fe_n);
+        self.min_sep = self.min_sep.min(sep);
+        self.safety_samples.push(SafetySample { time_s, min_separation_m: sep, min_obstacle_clearance_m: clearance });
+        crate::formation_error::add_sample_error(states, &self.formation, &mut self.fe_sum, &mut self.fe_n);
+        self.arrival.push(time_s, states);
+        self.stall.push(time_s, states);
     }
-    // The obstacle clearance of a step's sample is the least of its UAVs' records; the final
-    // sample's is computed here (the runner records steps only).
-    for (k, r) in recs.iter().enumerate() {
-        min_obs = min_obs.min(r.min_obstacle_distance);
-        let c = &mut safety_samples[k / run.n_uavs.max(1)].min_obstacle_clearance_m;
-        *c = c.min(r.min_obstacle_clearance);
+
+    /// The summary, once the run has ended (`run` gives its identity, end and final states;
+    /// its records are not read).
+    pub fn finish(mut self, run: &RunRecord) -> std::io::Result<Summary> {
+        let scenario = self.scenario;
+        // The final sample's obstacle clearance is computed here (the runner records steps only).
+        let final_snaps = final_obstacles(run, scenario);
+        let axes = planners::obstacle::axis_points(&final_snaps);
+        let proximity = crate::obstacle_proximity::ObstacleProximity::new(&final_snaps, &axes);
+        let mut clearance = f64::INFINITY;
+        for state in &run.final_states {
+            let (d, c) = proximity.nearest(&state.p);
+            self.min_obs = self.min_obs.min(d);
+            clearance = clearance.min(c);
+        }
+        self.sample(run.t_final_s, &run.final_states, clearance);
+        let grading = Grading::of(&self.safety_samples, &scenario.safety);
+        let safety = grading.safety();
+        let deadlock = self.stall.deadlock_time_s(run.reached);
+        let tracking = self.tracker.finish(&run.final_states, run.steps, |_| {});
+        let times = self.times.stats()?;
+        let solver = self.solver_times.stats()?;
+        let compute = self.compute.profile(run.t_final_s, run.n_uavs)?;
+        self.wall.sort_by(f64::total_cmp);
+        let outcome = classify(&OutcomeFacts {
+            reached: run.reached,
+            safety,
+            stopped_early: run.failure.is_some(),
+            unusable_steps: self.unusable_steps,
+            deadlocked: deadlock.is_some(),
+        });
+        let ratio = |(s, n): (f64, usize)| if n == 0 { f64::NAN } else { s / n as f64 };
+        Ok(Summary {
+            planner: run.planner.clone(),
+            scenario: run.scenario.clone(),
+            n_uavs: run.n_uavs,
+            seed: run.seed,
+            reached: run.reached,
+            outcome,
+            deadlock_time_s: deadlock,
+            t_final_s: run.t_final_s,
+            makespan_s: self.arrival.makespan_s(run.reached),
+            path_length_ratio: self.arrival.path_length_ratio(),
+            steps: run.steps,
+            avg_trajectory_cost: ratio(self.cost),
+            avg_joint_plan_cost: ratio(self.joint_cost),
+            accumulated_trajectory_cost: self.accumulated_cost / run.n_uavs as f64,
+            avg_planar_trajectory_cost: ratio(self.planar_cost),
+            avg_step_time_s: times.mean,
+            median_step_time_s: times.median,
+            max_step_time_s: times.max,
+            p99_step_time_s: times.p99,
+            replans: compute.replans,
+            compute_per_replan_mean_s: compute.per_replan_mean_s,
+            compute_per_replan_p99_s: compute.per_replan_p99_s,
+            compute_per_replan_max_s: compute.per_replan_max_s,
+            compute_duty: compute.duty,
+            avg_solver_time_s: solver.mean,
+            median_solver_time_s: solver.median,
+            avg_step_wall_time_s: mean(self.wall.iter().copied()),
+            p99_step_wall_time_s: percentile(&self.wall, 99.0),
+            min_obstacle_distance: self.min_obs,
+            min_obstacle_clearance: grading.min_obstacle_clearance,
+            min_inter_uav_distance: self.min_sep,
+            min_separation_margin_m: grading.min_separation_margin_m,
+            min_contact_margin_m: grading.min_contact_margin_m,
+            separation_violation_depth_m: grading.separation_violation_depth_m,
+            separation_violation_duration_s: grading.separation_violation_duration_s,
+            obstacle_violation_depth_m: grading.obstacle_violation_depth_m,
+            obstacle_violation_duration_s: grading.obstacle_violation_duration_s,
+            safety_tolerance_m: grading.tolerance_m,
+            safety,
+            rms_formation_error: if self.fe_n == 0 { f64::NAN } else { (self.fe_sum / self.fe_n as f64).sqrt() },
+            control_effort: self.control_effort,
+            j_tgt: self.parts.target,
+            j_form: self.parts.formation,
+            j_ctrl: self.parts.control,
+            decision_vars: run.complexity.decision_vars,
+            constraints: run.complexity.constraints,
+            complexity: run.complexity.complexity,
+            solver_failures: self.solver_failures,
+            saturated_inputs: self.saturated_inputs,
+            mean_iterations: ratio(self.iterations),
+            plant: scenario.plant.kind().to_string(),
+            tracking_error_mean_m: tracking.0,
+            tracking_error_max_m: tracking.1,
+            // One line per cell (a failure may quote a program's stderr): lines joined by " | ".
+            failure: run.failure.as_deref().map(|f| f.lines().map(str::trim).collect::<Vec<_>>().join(" | ")).unwrap_or_default(),
+        })
     }
-    let last = safety_samples.len() - 1;
-    let final_snaps = final_obstacles(run, scenario);
-    let axes = planners::obstacle::axis_points(&final_snaps);
-    let proximity = crate::obstacle_proximity::ObstacleProximity::new(&final_snaps, &axes);
-    for state in &run.final_states {
-        let (d, clearance) = proximity.nearest(&state.p);
-        min_obs = min_obs.min(d);
-        let c = &mut safety_samples[last].min_obstacle_clearance_m;
-        *c = c.min(clearance);
-    }
-    let grading = Grading::of(&safety_samples, &scenario.safety);
-    let safety = grading.safety();
-    let targets: Vec<Vec3> = scenario.uavs.iter().map(|u| u.target_position).collect();
-    let tol = scenario.termination.tolerance_m;
-    let deadlock = crate::deadlock::deadlock_time_s(&samples, &targets, tol, run.reached);
-    let compute = crate::compute::profile(run);
-    let mut wall: Vec<f64> = recs.chunks(run.n_uavs.max(1)).map(|c| c[0].step_wall_time_s).collect();
-    wall.sort_by(f64::total_cmp);
-    let sum_parts = recs.iter().fold(planners::cost::stage::CostParts::default(), |mut acc, r| {
-        acc.add(&r.parts.scaled(dt));
-        acc
-    });
-    let tracking = crate::tracking::summary(run);
-    let outcome = classify(&OutcomeFacts::of(run, safety, deadlock.is_some()));
-    Summary {
-        planner: run.planner.clone(),
-        scenario: run.scenario.clone(),
-        n_uavs: run.n_uavs,
-        seed: run.seed,
-        reached: run.reached,
-        outcome,
-        deadlock_time_s: deadlock,
-        t_final_s: run.t_final_s,
-        makespan_s: crate::arrival::makespan_s(&samples, &targets, tol, run.reached),
-        path_length_ratio: crate::arrival::path_length_ratio(&samples, &targets, tol),
-        steps: run.steps,
-        avg_trajectory_cost: mean(recs.iter().map(|r| r.trajectory_cost)),
-        avg_joint_plan_cost: mean(recs.iter().map(|r| r.joint_plan_cost)),
-        accumulated_trajectory_cost: recs.iter().map(|r| r.trajectory_cost * dt).sum::<f64>() / run.n_uavs as f64,
-        avg_planar_trajectory_cost: mean(recs.iter().map(|r| r.planar_trajectory_cost)),
-        avg_step_time_s: mean(times.iter().copied()),
-        median_step_time_s: median(&times),
-        max_step_time_s: times.last().copied().unwrap_or(f64::NAN),
-        p99_step_time_s: percentile(&times, 99.0),
-        replans: compute.replans,
-        compute_per_replan_mean_s: compute.per_replan_mean_s,
-        compute_per_replan_p99_s: compute.per_replan_p99_s,
-        compute_per_replan_max_s: compute.per_replan_max_s,
-        compute_duty: compute.duty,
-        avg_solver_time_s: mean(solver_times.iter().copied()),
-        median_solver_time_s: median(&solver_times),
-        avg_step_wall_time_s: mean(wall.iter().copied()),
-        p99_step_wall_time_s: percentile(&wall, 99.0),
-        min_obstacle_distance: min_obs,
-        min_obstacle_clearance: grading.min_obstacle_clearance,
-        min_inter_uav_distance: min_sep,
-        min_separation_margin_m: grading.min_separation_margin_m,
-        min_contact_margin_m: grading.min_contact_margin_m,
-        separation_violation_depth_m: grading.separation_violation_depth_m,
-        separation_violation_duration_s: grading.separation_violation_duration_s,
-        obstacle_violation_depth_m: grading.obstacle_violation_depth_m,
-        obstacle_violation_duration_s: grading.obstacle_violation_duration_s,
-        safety_tolerance_m: grading.tolerance_m,
-        safety,
-        rms_formation_error: if fe_n == 0 { f64::NAN } else { (fe_sum / fe_n as f64).sqrt() },
-        control_effort: recs.iter().map(|r| r.input.norm_squared() * dt).sum(),
-        j_tgt: sum_parts.target,
-        j_form: sum_parts.formation,
-        j_ctrl: sum_parts.control,
-        decision_vars: run.complexity.decision_vars,
-        constraints: run.complexity.constraints,
-        complexity: run.complexity.complexity,
-        solver_failures: recs.iter().filter(|r| r.status.is_failure()).count(),
-        saturated_inputs: recs.iter().filter(|r| r.input_saturated).count(),
-        mean_iterations: mean(recs.iter().map(|r| r.iterations as f64)),
-        plant: scenario.plant.kind().to_string(),
-        tracking_error_mean_m: tracking.0,
-        tracking_error_max_m: tracking.1,
-        // One line per cell (a failure may quote a program's stderr): lines joined by " | ".
-        failure: run.failure.as_deref().map(|f| f.lines().map(str::trim).collect::<Vec<_>>().join(" | ")).unwrap_or_default(),
-    }
+}
+
+/// Adds `x` to a running (sum, count), the mean's terms in order.
+fn add(acc: &mut (f64, usize), x: f64) {
+    acc.0 += x;
+    acc.1 += 1;
 }
 
 /// The obstacles at the run's final time.

@@ -27,7 +27,6 @@
 //! 6. `success` — otherwise: targets reached, no contact, no intrusion, every step planned by
 //!    the planner.
 
-use crate::records::RunRecord;
 use crate::safety::Safety;
 use planners::SolveStatus;
 
@@ -97,18 +96,6 @@ pub struct OutcomeFacts {
     pub unusable_steps: usize,
     /// Whether the run is deadlocked ([`crate::deadlock`]).
     pub deadlocked: bool,
-}
-
-impl OutcomeFacts {
-    pub fn of(run: &RunRecord, safety: Safety, deadlocked: bool) -> Self {
-        Self {
-            reached: run.reached,
-            safety,
-            stopped_early: run.failure.is_some(),
-            unusable_steps: run.records.iter().filter(|r| is_unusable_plan(r.status)).count(),
-            deadlocked,
-        }
-    }
 }
 
 /// The outcome, in the documented precedence.

@@ -77,11 +77,24 @@ pub struct RunRecord {
     pub reached: bool,
     pub t_final_s: f64,
     pub steps: usize,
+    /// The step records, steps in order and each step's in UAV order: every UAV's, or only
+    /// those of the UAVs the run was asked to keep (`runner::RunOptions::keep`), the others
+    /// having gone to the run's observer as they were recorded.
     pub records: Vec<StepRecord>,
+    /// Per step, the smallest `min_neighbour_distance` over every UAV: the closest pair in
+    /// communication range (∞ if none is), kept for every run.
+    pub closest_pair_m: Vec<f64>,
     /// States after the last step.
     pub final_states: Vec<UavState>,
     pub complexity: Complexity,
     /// Why the run stopped early, if it failed (an external planner crashed, timed out, …):
     /// `records` then hold the steps flown before.
     pub failure: Option<String>,
+}
+
+impl RunRecord {
+    /// Whether `records` hold every UAV's record at every step.
+    pub fn has_every_record(&self) -> bool {
+        self.records.len() == self.steps * self.n_uavs
+    }
 }

@@ -28,11 +28,26 @@ pub struct RunOptions {
     /// Stop the run once it has taken this many seconds of wall time ([`crate::wall_cap`]);
     /// `None`: no limit.
     pub max_wall_s: Option<f64>,
+    /// Which UAVs' records the [`RunRecord`] keeps; every record goes to the observer's
+    /// [`Observer::recorded`] either way.
+    pub keep: Keep,
+}
+
+/// Which records a run keeps in memory.
+#[derive(Debug, Clone, PartialEq, Eq, Default)]
+pub enum Keep {
+    /// Every UAV's at every step.
+    #[default]
+    All,
+    /// These UAVs' (0-based, ascending): a large swarm's figures draw a few UAVs, and its
+    /// other records are streamed to disk by the observer, so that the run's memory is
+    /// bounded by the UAVs, not by the steps.
+    Uavs(Vec<usize>),
 }
 
 impl Default for RunOptions {
     fn default() -> Self {
-        Self { seed: 0, comm: CommSpec::default(), record_predictions: true, max_wall_s: None }
+        Self { seed: 0, comm: CommSpec::default(), record_predictions: true, max_wall_s: None, keep: Keep::All }
     }
 }
 
@@ -44,6 +59,11 @@ pub trait Observer {
 
     /// Called after the planner's plan of step `step`, before the inputs are applied.
     fn planned(&mut self, _step: usize, _planner: &dyn Planner) -> Result<()> {
+        Ok(())
+    }
+
+    /// Called with every step's records (one per UAV, in UAV order) once they are made.
+    fn recorded(&mut self, _step: &[StepRecord]) -> Result<()> {
         Ok(())
     }
 }
@@ -85,6 +105,8 @@ pub fn run_with_plant(
     let b = &scenario.bounds;
     let veh = &scenario.vehicle;
     let mut records = Vec::new();
+    let mut step_records = Vec::with_capacity(n);
+    let mut closest_pair_m = Vec::new();
     let max_steps = (scenario.termination.time_cap_s / dt).round() as usize;
     let mut step = 0;
     let mut planar_scratch = PlanarScratch::default();
@@ -141,7 +163,7 @@ pub fn run_with_plant(
             let neighbour_distances: Vec<f64> = neighbours[i].iter().map(|nb| (truth[i].p - truth[nb.id].p).norm()).collect();
             let min_neighbour_distance = neighbour_distances.iter().copied().fold(f64::INFINITY, f64::min);
             let keep = opts.record_predictions;
-            records.push(StepRecord {
+            step_records.push(StepRecord {
                 step,
                 time_s: t,
                 uav: i,
@@ -175,6 +197,15 @@ pub fn run_with_plant(
                 prediction: if keep { plan.prediction.p.clone() } else { Vec::new() },
             });
         }
+        closest_pair_m.push(step_records.iter().map(|r| r.min_neighbour_distance).fold(f64::INFINITY, f64::min));
+        observer.recorded(&step_records)?;
+        match &opts.keep {
+            Keep::All => records.append(&mut step_records),
+            Keep::Uavs(kept) => {
+                records.extend(kept.iter().filter_map(|&i| step_records.get(i).cloned()));
+                step_records.clear();
+            }
+        }
         let accels = plant.apply(&inputs, t, dt);
         comm.record(t, &measured, &accels, plans.into_iter().map(|p| p.into_plan().prediction));
         step += 1;
@@ -190,6 +221,7 @@ pub fn run_with_plant(
         t_final_s: step as f64 * dt,
         steps: step,
         records,
+        closest_pair_m,
         final_states: plant.true_states().to_vec(),
         complexity: planner.complexity(),
         failure,

@@ -1,7 +1,7 @@
 //! The position samples a run's distance, safety, arrival and formation metrics use: the
-//! true state at the start of every step, and the final state.
+//! true state at the start of every step, and the final state ([`crate::metrics::RunTally`]
+//! takes them one at a time).
 
-use crate::records::RunRecord;
 use planners::UavState;
 
 /// Every UAV's true state at one instant of a run.
@@ -9,18 +9,6 @@ use planners::UavState;
 pub struct Sample {
     pub time_s: f64,
     pub states: Vec<UavState>,
-}
-
-/// The samples of `run`, in time order: one per step (at its start), then the final state
-/// at `t_final_s`.
-pub fn samples(run: &RunRecord) -> Vec<Sample> {
-    let mut out: Vec<Sample> = run
-        .records
-        .chunks(run.n_uavs.max(1))
-        .map(|c| Sample { time_s: c[0].time_s, states: c.iter().map(|r| r.state).collect() })
-        .collect();
-    out.push(Sample { time_s: run.t_final_s, states: run.final_states.clone() });
-    out
 }
 
 /// The longest stretch of time over which `violated` holds: from the first sample of a run

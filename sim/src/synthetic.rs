@@ -83,6 +83,7 @@ pub fn run(scenario: &Scenario, positions: &[Vec<Vec3>], reached: bool, compute:
         reached,
         t_final_s: k_last as f64 * dt,
         steps: k_last,
+        closest_pair_m: vec![f64::INFINITY; k_last],
         records,
         final_states: (0..n).map(|i| state(k_last, i)).collect(),
         complexity: Complexity { decision_vars: 0, constraints: 0, complexity: 0.0, expression: String::new() },

@@ -177,10 +177,30 @@ fn report_after_one_experiment_keeps_every_other_sections_verdicts() {
     // or a report section over such experiments) is new, not changed: compared once committed.
     let after: Vec<_> = after.into_iter().filter(|(n, _)| before.iter().any(|(b, _)| b == n)).collect();
     assert_eq!(before.iter().map(|s| &s.0).collect::<Vec<_>>(), after.iter().map(|s| &s.0).collect::<Vec<_>>());
-    // Numbers masked: a claim of another section may cite the rerun experiment's timing (e.g.
-    // five_uav_line's step-time ratio to paper_3uav), which differs from run to run.
+    // Numbers masked, each as one `#`: a claim of another section may cite the rerun
+    // experiment's timing (e.g. five_uav_line's step-time ratio to paper_3uav), which differs
+    // from run to run, also in its number of digits (0.9871 against 1.013).
     let masked = |lines: &[String]| -> Vec<String> {
-        lines.iter().map(|l| l.chars().map(|c| if c.is_ascii_digit() { '#' } else { c }).collect()).collect()
+        lines
+            .iter()
+            .map(|l| {
+                let cs: Vec<char> = l.chars().collect();
+                let (mut out, mut k) = (String::new(), 0);
+                while k < cs.len() {
+                    if cs[k].is_ascii_digit() {
+                        while k < cs.len() && (cs[k].is_ascii_digit() || (cs[k] == '.' && cs.get(k + 1).is_some_and(char::is_ascii_digit)))
+                        {
+                            k += 1;
+                        }
+                        out.push('#');
+                    } else {
+                        out.push(cs[k]);
+                        k += 1;
+                    }
+                }
+                out
+            })
+            .collect()
     };
     for ((name, b), (_, a)) in before.iter().zip(&after) {
         assert_eq!(a.is_empty(), b.is_empty(), "{name}: verdicts lost");

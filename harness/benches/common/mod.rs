@@ -49,7 +49,12 @@ impl FirstObservation {
         let obstacles: Vec<Obstacle> = s.obstacles.iter().map(Obstacle::from_spec).collect();
         let hover: Vec<Trajectory> = states.iter().map(|st| Trajectory::hover(st.p, st.v, s.horizon.stages, s.stage_step_s())).collect();
         let neighbours = (0..n)
-            .map(|i| (0..n).filter(|&j| j != i).map(|j| NeighbourInfo { id: j, trajectory: hover[j].clone(), age_s: 0.0 }).collect())
+            .map(|i| {
+                (0..n)
+                    .filter(|&j| j != i)
+                    .map(|j| NeighbourInfo { id: j, trajectory: std::sync::Arc::new(hover[j].clone()), age_s: 0.0 })
+                    .collect()
+            })
             .collect();
         Self { states, obstacles: snapshots(&obstacles, 0.0), neighbours }
     }

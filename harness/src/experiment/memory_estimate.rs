@@ -1,20 +1,21 @@
-//! How much memory an experiment's records will take, checked before any run starts: every
-//! run's step records stay in memory until the tables and figures are written, so an
-//! experiment larger than the machine fails only after hours, or takes the machine down.
+//! How much memory an experiment's kept records will take, checked before any run starts:
+//! each run streams its records to steps.parquet and to its summary as it goes, but keeps
+//! those its figures draw (every UAV's up to 30 UAVs, or with exported trajectories; else 30
+//! UAVs') until the figures are written, so an experiment larger than the machine would fail
+//! only after hours, or take the machine down.
 //!
-//! The estimate is Σ over runs of steps × UAVs × bytes per UAV-step, with steps = time cap / Δ
-//! (the most a run can fly). Bytes per UAV-step: the record itself, and with
+//! The estimate is Σ over runs of steps × kept UAVs × bytes per UAV-step, with steps = time
+//! cap / Δ (the most a run can fly). Bytes per UAV-step: the record itself, and with
 //! `record_predictions` its N + 1 predicted positions and its obstacle and neighbour distance
-//! lists, times [`TABLE_FACTOR`] for the step table built from the records at the end. The
-//! formula follows the record layout; it is not fitted to a measured peak RSS.
+//! lists. The formula follows the record layout; it is not fitted to a measured peak RSS, and
+//! it leaves out what does not grow with the steps (the planner's and the communication's
+//! state, one batch of step rows).
 
 use super::RunSpec;
 use sim::records::StepRecord;
 
 /// The share of the machine's memory an experiment may take.
 pub const MAX_SHARE_OF_RAM: f64 = 0.5;
-/// Building the step table (columns, list columns, Parquet bytes) about doubles the records.
-pub const TABLE_FACTOR: f64 = 2.0;
 
 /// Estimated peak bytes per UAV-step of one run.
 pub fn bytes_per_uav_step(run: &RunSpec, record_predictions: bool) -> f64 {
@@ -26,18 +27,20 @@ pub fn bytes_per_uav_step(run: &RunSpec, record_predictions: bool) -> f64 {
     } else {
         0.0
     };
-    TABLE_FACTOR * (base + lists)
+    base + lists
 }
 
-/// UAV-steps of one run at most (its time cap in control periods, times its UAVs).
-pub fn uav_steps(run: &RunSpec) -> f64 {
+/// Kept UAV-steps of one run at most (its time cap in control periods, times the UAVs whose
+/// records it keeps, `kept_uavs`).
+pub fn uav_steps(run: &RunSpec, kept_uavs: usize) -> f64 {
     let s = &run.scenario;
-    (s.termination.time_cap_s / s.horizon.control_period_s).round() * s.n_uavs() as f64
+    (s.termination.time_cap_s / s.horizon.control_period_s).round() * kept_uavs as f64
 }
 
-/// The estimated peak of `runs`' records, in bytes.
-pub fn estimate(runs: &[&RunSpec], record_predictions: bool) -> f64 {
-    runs.iter().map(|r| uav_steps(r) * bytes_per_uav_step(r, record_predictions)).sum()
+/// The estimated peak of `runs`' kept records, in bytes; `kept_uavs(run)` says how many UAVs'
+/// records a run keeps.
+pub fn estimate(runs: &[&RunSpec], kept_uavs: &dyn Fn(&RunSpec) -> usize, record_predictions: bool) -> f64 {
+    runs.iter().map(|r| uav_steps(r, kept_uavs(r)) * bytes_per_uav_step(r, record_predictions)).sum()
 }
 
 /// MemTotal of /proc/meminfo in bytes (`None` where there is none).
@@ -50,16 +53,16 @@ pub fn total_ram() -> Option<f64> {
 
 /// Refuses `runs` when their estimate exceeds [`MAX_SHARE_OF_RAM`] of `ram` bytes; the error
 /// gives the estimate, how it is made, and the options that shrink it.
-pub fn check(runs: &[&RunSpec], record_predictions: bool, ram: f64) -> Result<f64, String> {
-    let need = estimate(runs, record_predictions);
+pub fn check(runs: &[&RunSpec], kept_uavs: &dyn Fn(&RunSpec) -> usize, record_predictions: bool, ram: f64) -> Result<f64, String> {
+    let need = estimate(runs, kept_uavs, record_predictions);
     if need <= MAX_SHARE_OF_RAM * ram {
         return Ok(need);
     }
-    let steps: f64 = runs.iter().map(|r| uav_steps(r)).sum();
+    let steps: f64 = runs.iter().map(|r| uav_steps(r, kept_uavs(r))).sum();
     let gib = |b: f64| b / (1u64 << 30) as f64;
     let mut options = Vec::new();
     if record_predictions {
-        let lean = estimate(runs, false);
+        let lean = estimate(runs, kept_uavs, false);
         options.push(format!("`record_predictions = false` in the experiment file ({:.1} GiB)", gib(lean)));
     }
     let shards = (need / (MAX_SHARE_OF_RAM * ram)).ceil().max(2.0) as usize;

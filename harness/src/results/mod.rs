@@ -13,4 +13,5 @@ pub mod rows;
 pub mod shard;
 pub mod staging;
 pub mod stats;
+pub mod step_table;
 pub mod tables;

@@ -8,14 +8,13 @@ use crate::columns::summary as S;
 use crate::error::{Error, Result};
 use crate::experiment::families::FamilyTag;
 use crate::results::entry::RunIdentity;
-use crate::results::rows::{step_rows, summary_row};
+use crate::results::rows::summary_row;
 use crate::results::tables::{csv_bytes, frame, markdown, parquet_bytes};
 use planners::Scenario;
 use sim::cell::Row;
-use sim::metrics::{summarize, Summary};
-use sim::records::RunRecord;
+use sim::metrics::Summary;
 use std::io::Write;
-use std::path::Path;
+use std::path::{Path, PathBuf};
 
 /// Writes `bytes` to a new file `path` (inside a staging folder) and flushes it to disk.
 pub fn write_file(path: &Path, bytes: &[u8]) -> Result<()> {
@@ -117,32 +116,27 @@ pub fn summary_rows(identities: &[RunIdentity], summaries: &[Summary], families:
 
 /// Writes summary.{csv,parquet,md}, steps.parquet, outcomes.csv and paired.csv into `dir` (a
 /// staging folder; the manifest is written by [`crate::results::staging::Staging::commit`], last).
-/// `scenarios[k]` is the scenario run `k` flew (sweeps and families change it), `families[k]`
-/// its family member, whose `family`, `instance` and `rejected_draws` columns go before `run`
-/// in its summary and step rows (an experiment without a family has no such columns).
+/// `scenarios[k]` is the scenario run `k` flew (sweeps and families change it), `summaries[k]`
+/// its summary, `step_parts[k]` the part files of its steps
+/// ([`crate::results::step_table::RunSteps`]), `families[k]` its family member, whose `family`,
+/// `instance` and `rejected_draws` columns go before `run` in its summary row (an experiment
+/// without a family has no such columns).
 pub fn write_results(
     dir: &Path,
     title: &str,
     description: &str,
     scenarios: &[Scenario],
     identities: &[RunIdentity],
-    runs: &[RunRecord],
+    summaries: &[Summary],
+    step_parts: &[Vec<PathBuf>],
     families: &[Option<FamilyTag>],
-) -> Result<Vec<Summary>> {
-    let summaries: Vec<Summary> = runs.iter().zip(scenarios).map(|(r, s)| summarize(r, s)).collect();
-    let tagged = |k: usize, row: Row| tag(families, k, row);
-    let rows = summary_rows(identities, &summaries, families);
+) -> Result<()> {
+    let rows = summary_rows(identities, summaries, families);
     let mut summary = frame(&rows)?;
-    let steps: Vec<Row> = identities
-        .iter()
-        .zip(runs)
-        .enumerate()
-        .flat_map(|(k, (id, r))| step_rows(id, r).into_iter().map(move |row| tagged(k, row)))
-        .collect();
-    let mut steps_df = frame(&steps)?;
+    let parts: Vec<PathBuf> = step_parts.iter().flatten().cloned().collect();
+    crate::results::step_table::assemble(&parts, &dir.join("steps.parquet"))?;
     write_file(&dir.join("summary.csv"), &csv_bytes(&mut summary)?)?;
     write_file(&dir.join("summary.parquet"), &parquet_bytes(&mut summary)?)?;
-    write_file(&dir.join("steps.parquet"), &parquet_bytes(&mut steps_df)?)?;
     let sweep_column = identities.first().and_then(|r| r.sweep.as_ref()).map(|(c, _)| c.as_str());
     write_stats_tables(dir, &rows, sweep_column)?;
     let mut md_columns: Vec<&str> = MARKDOWN_COLUMNS.to_vec();
@@ -152,10 +146,10 @@ pub fn write_results(
     if families.iter().any(Option::is_some) {
         md_columns.insert(1, S::INSTANCE.name);
     }
-    if runs.iter().any(|r| r.seed != runs[0].seed) {
+    if summaries.iter().any(|r| r.seed != summaries[0].seed) {
         md_columns.insert(1, S::SEED.name);
     }
-    if runs.iter().any(|r| r.n_uavs != runs[0].n_uavs) {
+    if summaries.iter().any(|r| r.n_uavs != summaries[0].n_uavs) {
         // A scaling table: the swarm size and the whole-swarm cost of a step.
         md_columns.insert(1, S::N_UAVS.name);
         md_columns.extend([S::AVG_STEP_TIME_S.name, S::AVG_STEP_WALL_TIME_S.name, S::P99_STEP_WALL_TIME_S.name, S::PEAK_RSS_MIB.name]);
@@ -166,6 +160,5 @@ pub fn write_results(
         scenarios.first().map(|s| s.name.as_str()).unwrap_or(""),
         markdown(&rows, &md_columns)
     );
-    write_file(&dir.join("summary.md"), md.as_bytes())?;
-    Ok(summaries)
+    write_file(&dir.join("summary.md"), md.as_bytes())
 }

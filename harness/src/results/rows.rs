@@ -1,11 +1,11 @@
-//! The rows of a run's tables: its summary row and its step rows, column names from the
-//! schema ([`crate::columns`]).
+//! The rows of a run's tables: its summary row and the identifying cells of its step rows,
+//! column names from the schema ([`crate::columns`]).
 
 use super::entry::RunIdentity;
-use crate::columns::{step as T, summary as S, Column};
+use crate::columns::summary as S;
+use crate::experiment::families::FamilyTag;
 use sim::cell::{Cell, Row};
 use sim::metrics::Summary;
-use sim::records::RunRecord;
 
 /// The summary row of a run, in the schema's column order ([`S::ALL`]; the family's columns
 /// are added by [`FamilyTag::tag`](crate::experiment::families::FamilyTag::tag)).
@@ -74,54 +74,15 @@ pub fn summary_row(id: &RunIdentity, summary: &Summary) -> Row {
     row
 }
 
-/// The per-step rows of a run (one per UAV and step), in the schema's column order
-/// ([`T::ALL`] after the identifying columns).
-pub fn step_rows(id: &RunIdentity, run: &RunRecord) -> Vec<Row> {
-    run.records
-        .iter()
-        .map(|r| {
-            let f = |n: &str, x: f64| (n.to_string(), Cell::F64(x));
-            let v3 =
-                |[x, y, z]: [Column; 3], v: &planners::Vec3| -> [(String, Cell); 3] { [f(x.name, v.x), f(y.name, v.y), f(z.name, v.z)] };
-            let mut row: Row = vec![(S::PLANNER.name.into(), Cell::Str(run.planner.clone()))];
-            row.extend(id.sweep.clone());
-            row.push((S::RUN.name.into(), Cell::I64(id.run as i64)));
-            row.extend([
-                (S::SEED.name.into(), Cell::I64(run.seed as i64)),
-                (T::STEP.name.into(), Cell::I64(r.step as i64)),
-                f(T::TIME_S.name, r.time_s),
-                (T::UAV.name.into(), Cell::I64(r.uav as i64 + 1)),
-            ]);
-            row.extend(v3([T::P_X, T::P_Y, T::P_Z], &r.state.p));
-            row.extend(v3([T::V_X, T::V_Y, T::V_Z], &r.state.v));
-            row.extend(v3([T::A_X, T::A_Y, T::A_Z], &r.input));
-            row.extend([
-                (T::INPUT_SATURATED.name.into(), Cell::Bool(r.input_saturated)),
-                f(T::PHI_C_RAD.name, r.phi_c),
-                f(T::THETA_C_RAD.name, r.theta_c),
-                f(T::COMPUTE_TIME_S.name, r.compute_time_s),
-                (T::JOINT_TIMING.name.into(), Cell::Bool(r.joint_timing)),
-                (T::REPLANNED.name.into(), Cell::Bool(r.replanned)),
-                f(T::SOLVER_TIME_S.name, r.solver_time_s),
-                f(T::STEP_WALL_TIME_S.name, r.step_wall_time_s),
-                (T::ITERATIONS.name.into(), Cell::I64(r.iterations as i64)),
-                (T::STATUS.name.into(), Cell::Str(r.status.as_str().into())),
-                f(T::OBJECTIVE.name, r.objective),
-                f(T::TRAJECTORY_COST.name, r.trajectory_cost),
-                f(T::JOINT_PLAN_COST.name, r.joint_plan_cost),
-                f(T::PLANAR_TRAJECTORY_COST.name, r.planar_trajectory_cost),
-                f(T::J_TGT.name, r.parts.target),
-                f(T::J_FORM.name, r.parts.formation),
-                f(T::J_CTRL.name, r.parts.control),
-                f(T::MIN_OBSTACLE_DISTANCE.name, r.min_obstacle_distance),
-                f(T::MIN_NEIGHBOUR_DISTANCE.name, r.min_neighbour_distance),
-                (T::OBSTACLE_DISTANCES.name.into(), Cell::F64List(r.obstacle_distances.clone())),
-                (T::NEIGHBOUR_DISTANCES.name.into(), Cell::F64List(r.neighbour_distances.clone())),
-                (T::PRED_X.name.into(), Cell::F64List(r.prediction.iter().map(|p| p.x).collect())),
-                (T::PRED_Y.name.into(), Cell::F64List(r.prediction.iter().map(|p| p.y).collect())),
-                (T::PRED_Z.name.into(), Cell::F64List(r.prediction.iter().map(|p| p.z).collect())),
-            ]);
-            row
-        })
-        .collect()
+/// The identifying cells of a run's step rows (`steps.parquet`, [`crate::results::step_table`]):
+/// `planner`, the sweep column, `run` and `seed`; a family member's columns go before `run`.
+pub fn step_identity(planner: &str, run: usize, sweep: Option<(String, Cell)>, seed: u64, family: Option<&FamilyTag>) -> Row {
+    let mut row: Row = vec![(S::PLANNER.name.into(), Cell::Str(planner.to_string()))];
+    row.extend(sweep);
+    row.push((S::RUN.name.into(), Cell::I64(run as i64)));
+    row.push((S::SEED.name.into(), Cell::I64(seed as i64)));
+    match family {
+        Some(t) => t.tag(row),
+        None => row,
+    }
 }

@@ -19,7 +19,7 @@ fn the_plan_stays_in_the_cell() {
     let mut p = Bvc::new(&s, BvcParams::default()).unwrap();
     let states = [UavState { p: a, v: Vec3::new(0.3, 0.0, 0.0) }, UavState { p: b, v: Vec3::zeros() }];
     let hover =
-        |st: &UavState, id| NeighbourInfo { id, trajectory: crate::trajectory::Trajectory::hover(st.p, st.v, 20, 0.04), age_s: 0.0 };
+        |st: &UavState, id| NeighbourInfo { id, trajectory: crate::trajectory::Trajectory::hover(st.p, st.v, 20, 0.04).into(), age_s: 0.0 };
     let nb = vec![vec![hover(&states[1], 1)], vec![hover(&states[0], 0)]];
     let obs = Observation { step: 0, time_s: 0.0, states: &states, obstacles: &[], neighbours: &nb };
     let plan = p.plan(&obs).remove(0);

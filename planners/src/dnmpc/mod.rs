@@ -207,7 +207,7 @@ impl StepContext<'_> {
             .map(|nb| {
                 let traj = match (self.params.update, fresh.get(nb.id)) {
                     (UpdateOrder::GaussSeidel, Some(plan)) => &plan.prediction,
-                    _ => &nb.trajectory,
+                    _ => nb.trajectory.as_ref(),
                 };
                 NeighbourPrediction { positions: traj.p[..n].to_vec(), theta: self.formation.get(i, nb.id) }
             })

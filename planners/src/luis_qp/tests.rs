@@ -158,7 +158,7 @@ fn one_qp_per_h_on_a_finer_grid_holds_the_input() {
                 .filter(|&j| j != i)
                 .map(|j| crate::planner::NeighbourInfo {
                     id: j,
-                    trajectory: crate::trajectory::Trajectory::hover(states[j].p, states[j].v, s.horizon.stages, h),
+                    trajectory: crate::trajectory::Trajectory::hover(states[j].p, states[j].v, s.horizon.stages, h).into(),
                     age_s: 0.0,
                 })
                 .collect()

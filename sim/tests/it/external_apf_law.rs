@@ -76,7 +76,7 @@ fn python_apf_law_equals_the_rust_law() {
                         let a = (0..s.horizon.stages).map(|_| rng.v3(0.5)).collect();
                         let tr = Trajectory::rollout(states[j].p, states[j].v, a, h);
                         let age_s = if rng.unit() < 0.5 { 0.0 } else { rng.unit() * 0.3 };
-                        NeighbourInfo { id: j, trajectory: tr.aged(age_s), age_s }
+                        NeighbourInfo { id: j, trajectory: tr.aged(age_s).into(), age_s }
                     })
                     .collect()
             })

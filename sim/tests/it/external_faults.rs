@@ -61,7 +61,11 @@ fn fly(mode: &str, timeouts: Timeouts) -> (Result<(), ExternalError>, Option<u32
         .map(|i| {
             (0..states.len())
                 .filter(|&j| j != i)
-                .map(|j| NeighbourInfo { id: j, trajectory: Trajectory::hover(states[j].p, states[j].v, s.horizon.stages, h), age_s: 0.0 })
+                .map(|j| NeighbourInfo {
+                    id: j,
+                    trajectory: Trajectory::hover(states[j].p, states[j].v, s.horizon.stages, h).into(),
+                    age_s: 0.0,
+                })
                 .collect()
         })
         .collect();
@@ -204,7 +208,7 @@ fn many_uavs(n: usize, stages: usize, h: f64) -> (Vec<UavState>, Vec<Vec<Neighbo
         .map(|i| {
             (0..n)
                 .filter(|&j| j != i)
-                .map(|j| NeighbourInfo { id: j, trajectory: Trajectory::hover(states[j].p, states[j].v, stages, h), age_s: 0.0 })
+                .map(|j| NeighbourInfo { id: j, trajectory: Trajectory::hover(states[j].p, states[j].v, stages, h).into(), age_s: 0.0 })
                 .collect()
         })
         .collect();

@@ -17,4 +17,5 @@ mod params_validation;
 mod protocol_schemas;
 mod quadrotor_flight;
 mod safety_margin;
+mod streamed_summary;
 mod timing_boundary;

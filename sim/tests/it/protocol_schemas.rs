@@ -169,7 +169,7 @@ fn step(s: &Scenario, k: usize) -> Value {
                 .filter(|&j| j != i)
                 .map(|j| NeighbourInfo {
                     id: j,
-                    trajectory: Trajectory::hover(states[j].p, states[j].v, s.horizon.stages, s.stage_step_s()),
+                    trajectory: Trajectory::hover(states[j].p, states[j].v, s.horizon.stages, s.stage_step_s()).into(),
                     age_s: 0.01 * j as f64,
                 })
                 .collect()

@@ -23,10 +23,11 @@ pub fn pairs(n: usize) -> Vec<(usize, usize)> {
 }
 
 /// UAV `i`'s records, in step order (the runner writes each step's records in UAV order, so
-/// they are strided; a filter keeps this right for any other layout).
+/// they are strided; a filter keeps this right for any other layout, such as a large run
+/// that kept only the drawn UAVs' records).
 pub fn uav_records(run: &RunRecord, i: usize) -> impl Iterator<Item = &StepRecord> {
     let n = run.n_uavs.max(1);
-    let strided = run.records.get(i).is_some_and(|r| r.uav == i);
+    let strided = run.has_every_record() && run.records.get(i).is_some_and(|r| r.uav == i);
     let (start, step) = if strided { (i, n) } else { (0, 1) };
     run.records.iter().skip(start).step_by(step).filter(move |r| r.uav == i)
 }

@@ -30,9 +30,8 @@ pub fn distances(stem: &Path, title: &str, run: &RunRecord, obstacles: &[Obstacl
     }
     if run.n_uavs > 1 && !super::budget::pair_plots(run.n_uavs) {
         // Too many pairs to draw: the closest pair at each step (each UAV's nearest neighbour).
-        let closest: super::data::Points = super::data::steps(run)
-            .map(|s| (s[0].time_s, s.iter().map(|r| r.min_neighbour_distance).fold(f64::INFINITY, f64::min)))
-            .collect();
+        let closest: super::data::Points =
+            run.closest_pair_m.iter().enumerate().map(|(k, d)| (k as f64 * run.control_period_s, *d)).collect();
         panels.push(
             Panel::over_time("closest pair of UAVs", "inter-UAV distance (m)")
                 .with_series([super::panel::Series::line("closest pair", super::style::SeriesStyle::of(0, 1, 0), closest)])
