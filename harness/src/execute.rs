@@ -166,6 +166,7 @@ fn run_one(
     let ctx = planners::BuildContext { run_dir: ctx.run_dir.as_ref().map(|d| d.join(format!("{}_{k}", spec.label))), ..ctx.clone() };
     let mut planner =
         registry::build(&spec.kind, &spec.scenario, &spec.params, &ctx).map_err(|e| Error::Run(format!("{}: {}", spec.label, e)))?.planner;
+    planner.keep_instances(dump.is_some());
     let n = spec.scenario.n_uavs();
     let opts = RunOptions {
         seed: spec.seed,
@@ -282,6 +283,20 @@ pub fn execute(exp: &Experiment, opts: &ExecuteOptions) -> Result<Outcome> {
         identities.push(identity);
         runs.push(record);
     }
+    let wall_time_s = started.elapsed().as_secs_f64();
+    let scenarios: Vec<_> = selected.iter().map(|(_, r)| r.scenario.clone()).collect();
+    let families: Vec<_> = selected.iter().map(|(_, r)| r.family.clone()).collect();
+    write_results(stage.path(), &exp.name, &exp.description, &scenarios, &identities, &summaries, &step_parts, &families)?;
+    crate::render::experiment_figures::write(stage.path(), exp, &scenarios, &identities, &runs, &summaries)?;
+    if exp.family.is_some() {
+        let rows = crate::results::output::summary_rows(&identities, &summaries, &families);
+        let sweep = exp.sweep.as_ref().map(|s| s.column());
+        crate::render::family_figures::write(stage.path(), &exp.name, &rows, sweep, &crate::results::stats::Settings::default())?;
+    }
+    if exp.export_trajectories {
+        crate::render::trajectory_export::write(&stage.path().join("export"), &scenarios, &identities, &runs)?;
+    }
+    let output_wall_time_s = started.elapsed().as_secs_f64() - wall_time_s;
     let (git_revision, git_dirty) = manifest::git_revision();
     let manifest = Manifest {
         experiment: exp.name.clone(),
@@ -301,7 +316,8 @@ pub fn execute(exp: &Experiment, opts: &ExecuteOptions) -> Result<Outcome> {
         build_profile: manifest::build_profile(),
         machine: manifest::machine(),
         date_utc: manifest::now_utc(),
-        wall_time_s: started.elapsed().as_secs_f64(),
+        wall_time_s,
+        output_wall_time_s,
         parallel_runs: exp.parallel,
         isolation,
         load_average_at_start,
@@ -309,18 +325,6 @@ pub fn execute(exp: &Experiment, opts: &ExecuteOptions) -> Result<Outcome> {
         outcome_rules: manifest::OutcomeRules::default(),
         runs: infos,
     };
-    let scenarios: Vec<_> = selected.iter().map(|(_, r)| r.scenario.clone()).collect();
-    let families: Vec<_> = selected.iter().map(|(_, r)| r.family.clone()).collect();
-    write_results(stage.path(), &exp.name, &exp.description, &scenarios, &identities, &summaries, &step_parts, &families)?;
-    crate::render::experiment_figures::write(stage.path(), exp, &scenarios, &identities, &runs, &summaries)?;
-    if exp.family.is_some() {
-        let rows = crate::results::output::summary_rows(&identities, &summaries, &families);
-        let sweep = exp.sweep.as_ref().map(|s| s.column());
-        crate::render::family_figures::write(stage.path(), &exp.name, &rows, sweep, &crate::results::stats::Settings::default())?;
-    }
-    if exp.export_trajectories {
-        crate::render::trajectory_export::write(&stage.path().join("export"), &scenarios, &identities, &runs)?;
-    }
     stage.commit(&manifest)?;
     Ok(Outcome::Ran(summaries))
 }

@@ -81,8 +81,13 @@ pub trait Planner: Send {
     /// Problem size on the scenario the planner was built for.
     fn complexity(&self) -> Complexity;
 
-    /// The per-UAV NLP instances of the last step, in the `solve --instance` JSON format;
-    /// empty for planners that solve no such NLP.
+    /// Asks the planner to keep each step's per-UAV NLP instances for
+    /// [`Planner::last_instances`] (`run --dump-instances`). Off until asked: a large swarm's
+    /// instances would be most of its memory. Planners that solve no such NLP ignore it.
+    fn keep_instances(&mut self, _keep: bool) {}
+
+    /// The per-UAV NLP instances of the last step, in the `solve --instance` JSON format, if
+    /// [`Planner::keep_instances`] asked for them; empty for planners that solve no such NLP.
     fn last_instances(&self) -> Vec<serde_json::Value> {
         Vec::new()
     }

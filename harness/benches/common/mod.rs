@@ -100,6 +100,7 @@ pub fn paper_instances(segments: usize) -> Vec<(&'static str, Instance)> {
     let last_step = PHASES.iter().map(|p| p.1).max().unwrap();
     s.termination.time_cap_s = (last_step as f64 + 0.5) * s.horizon.control_period_s;
     let mut dnmpc = planner("dnmpc", &s, "");
+    dnmpc.keep_instances(true);
     let mut rec = Recorder {
         inner: dnmpc.as_mut(),
         uav: 1,

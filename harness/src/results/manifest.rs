@@ -56,7 +56,11 @@ pub struct Manifest {
     pub build_profile: String,
     pub machine: Machine,
     pub date_utc: String,
+    /// Seconds from the start of the experiment to the end of its last run.
     pub wall_time_s: f64,
+    /// Seconds spent after the runs writing the tables (steps.parquet assembled from its
+    /// parts, the summary and statistics tables) and the figures.
+    pub output_wall_time_s: f64,
     /// Whether runs shared the cores (affects timing columns).
     pub parallel_runs: bool,
     /// How the runs shared the machine: how many at once, pinned to which CPUs.

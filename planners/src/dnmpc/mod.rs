@@ -116,6 +116,10 @@ pub struct Dnmpc {
     agents: Vec<Agent>,
     n_obstacles: usize,
     envelope: Envelope,
+    /// The last step's instances, kept only when asked ([`Planner::keep_instances`]): a
+    /// swarm's instances are the largest thing it would hold (≈ 13 KB a UAV with 24
+    /// neighbours in range, 1.3 GB at 10⁵ UAVs).
+    keep_instances: bool,
     last_instances: Vec<Instance>,
     /// The neighbours every UAV planned against so far, for [`Planner::complexity`].
     neighbours_seen: NeighbourTally,
@@ -168,6 +172,7 @@ impl Dnmpc {
             agents,
             n_obstacles: s.obstacles.len(),
             envelope: Envelope::from_scenario(s),
+            keep_instances: false,
             last_instances: Vec::new(),
             neighbours_seen: NeighbourTally::default(),
         })
@@ -191,11 +196,11 @@ impl StepContext<'_> {
     /// UAV i's whole planning at this step, timed at the harness boundary: its NLP (neighbour
     /// predictions, culled obstacles, shifted warm start), the solve, and on failure the APF
     /// backup. `fresh[j]` holds plans made earlier this step (Gauss-Seidel). The instance is
-    /// returned for `last_instances`.
-    fn plan(&self, i: usize, agent: &mut Agent, fresh: &[UavPlan]) -> (UavPlan, Instance) {
+    /// returned for `last_instances` if `keep`.
+    fn plan(&self, i: usize, agent: &mut Agent, fresh: &[UavPlan], keep: bool) -> (UavPlan, Option<Instance>) {
         time_uav_with(|| {
             let inst = self.instance(i, agent, fresh);
-            (self.solve(i, &inst, agent), inst)
+            (self.solve(i, &inst, agent), keep.then_some(inst))
         })
     }
 
@@ -288,12 +293,13 @@ impl Planner for Dnmpc {
             obstacles,
             reach: reach::ReachIndex::new(obstacles, &axes, &self.nlp),
         };
-        let (plans, instances): (Vec<UavPlan>, Vec<Instance>) = match self.params.update {
+        let keep = self.keep_instances;
+        let (plans, instances): (Vec<UavPlan>, Vec<Option<Instance>>) = match self.params.update {
             UpdateOrder::GaussSeidel => {
                 let mut plans: Vec<UavPlan> = Vec::with_capacity(n);
                 let mut instances = Vec::with_capacity(n);
                 for (i, agent) in self.agents.iter_mut().enumerate().take(n) {
-                    let (plan, inst) = ctx.plan(i, agent, &plans);
+                    let (plan, inst) = ctx.plan(i, agent, &plans, keep);
                     plans.push(plan);
                     instances.push(inst);
                 }
@@ -302,10 +308,10 @@ impl Planner for Dnmpc {
             UpdateOrder::Jacobi => {
                 let threads = parallel::thread_count(self.params.threads, n);
                 let ids: Vec<usize> = (0..n).collect();
-                parallel::map_chunks(&mut self.agents[..n], &ids, threads, |i, _, agent| ctx.plan(i, agent, &[])).into_iter().unzip()
+                parallel::map_chunks(&mut self.agents[..n], &ids, threads, |i, _, agent| ctx.plan(i, agent, &[], keep)).into_iter().unzip()
             }
         };
-        self.last_instances = instances;
+        self.last_instances = instances.into_iter().flatten().collect();
         self.neighbours_seen.add(obs);
         plans
     }
@@ -326,6 +332,10 @@ impl Planner for Dnmpc {
             complexity: ((4 * m + self.n_obstacles + c) as f64 + n_nbr).powi(3),
             expression: "(4M + N_obs + N_nbr + c)^3, c = 1, N_nbr = mean neighbours in range per UAV and step".into(),
         }
+    }
+
+    fn keep_instances(&mut self, keep: bool) {
+        self.keep_instances = keep;
     }
 
     fn last_instances(&self) -> Vec<serde_json::Value> {

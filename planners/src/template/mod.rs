@@ -147,8 +147,8 @@ impl Planner for Template {
         }
     }
 
-    // Two methods have defaults: `last_instances` (the per-UAV NLP instances of the last step
-    // for `run --dump-instances`; empty here) and `failure` (why the last `plan` produced no
+    // Three methods have defaults: `keep_instances` and `last_instances` (the per-UAV NLP
+    // instances of the last step for `run --dump-instances`; none here) and `failure` (why the last `plan` produced no
     // plans; only planners that run other programs fail that way).
 }
 

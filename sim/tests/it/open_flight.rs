@@ -61,6 +61,7 @@ fn fly(backend: &str, observer: &mut dyn Observer) -> (RunRecord, Summary) {
     let s = scenarios::load("paper_3uav.toml");
     let params: toml::Table = toml::from_str(&format!("backend = \"{backend}\"")).unwrap();
     let mut p = sim::registry::planner("dnmpc", &s, &params).unwrap();
+    p.keep_instances(true);
     let rec = run(&s, p.as_mut(), "dnmpc", &RunOptions::default(), observer).unwrap();
     let f = summarize(&rec, &s);
     assert!(f.reached && f.t_final_s < s.termination.time_cap_s, "{backend}: {f:?}");
