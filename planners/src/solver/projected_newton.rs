@@ -176,6 +176,9 @@ pub struct ProjectedNewton {
     step: DVector<f64>,
     /// The trial's displacement from the current iterate.
     delta: Vec<f64>,
+    /// The Levenberg–Marquardt shift μ the last Newton direction needed (0: none, or the
+    /// scaled gradient direction); see `line_search`.
+    shift: f64,
 }
 
 /// How much faster than its model the objective may fall along an accepted full step before
@@ -217,6 +220,7 @@ impl ProjectedNewton {
             work: DMatrix::zeros(dim, dim),
             step: DVector::zeros(dim),
             delta: vec![0.0; dim],
+            shift: 0.0,
         }
     }
 
@@ -337,6 +341,7 @@ impl ProjectedNewton {
             }
             self.work = chol.unpack_dirty();
             if ok && self.step.iter().all(|d| d.is_finite()) {
+                self.shift = mu;
                 break;
             }
             mu = if mu == 0.0 { 1e-10 * max_diag } else { mu * 10.0 };
@@ -350,6 +355,7 @@ impl ProjectedNewton {
 
     /// d = −g / max(H_ii, tiny) on the free variables, onto their bound on the held ones.
     fn gradient_direction(&mut self) {
+        self.shift = 0.0;
         for i in 0..self.dim() {
             let hii = self.cur.hess[(i, i)].abs().max(1e-12);
             let (g, y) = (self.cur.grad[i], self.cur.y[i]);
@@ -400,6 +406,19 @@ impl ProjectedNewton {
     /// −1/β whatever the distance, so a cold start would take dozens of iterations of one third
     /// each), the doubled arc step is tried while it keeps improving.
     ///
+    /// The doubled steps are also tried after an accepted full step that needed a shift μ
+    /// (an indefinite curvature model), up to the unshifted model's minimiser along the step,
+    /// −gᵀΔ/ΔᵀHΔ (unbounded where the model has no positive curvature along it): there the
+    /// shift, not the model, set the step's length. An active exact penalty makes the model
+    /// indefinite: ω^(−α)·r² has, in (r, ln ω), the Hessian determinant −2α²r²ω^(−2α) < 0, and
+    /// near ω's lower bound the objective falls almost linearly in ln ω towards an optimum
+    /// decades of ω up (the penalty weight that balances δ·ω^β). The shift, 1e-10 of the
+    /// largest diagonal (a wall's σ curvature, ~1e7), is ~1e3 times the ln ω curvature, so
+    /// each step moved ln ω by ~5e-4 and matched its model (ρ ≈ 1, no doubling), and f fell by
+    /// 1e-10 to 6e-8 relative per iteration (above the stagnation test's threshold) up to the
+    /// iteration cap: on the 48 paper layouts 19 of the 31 solves at the cap did so, ending
+    /// 2e-7 to 3e-3 relative above the point this search reaches in 13 to 60 iterations.
+    ///
     /// `planners/tests/it/native_objective_baseline.rs` holds every objective on the 36 paper instances to
     /// its recorded baseline (within 1e-11 relative); the evaluation counts are in
     /// docs/performance.md.
@@ -423,7 +442,14 @@ impl ProjectedNewton {
                 if first {
                     let predicted = -(slope + 0.5 * curv);
                     if predicted > 0.0 && f - ft >= EXTRAPOLATE_RATIO * predicted {
-                        evals += self.extrapolate(prob);
+                        evals += self.extrapolate(prob, f64::INFINITY);
+                    } else if self.shift > 0.0 {
+                        // The shift, not the model, set this step's length: search on up to
+                        // the unshifted model's minimiser along the step.
+                        let t_model = if curv > 0.0 { -slope / curv } else { f64::INFINITY };
+                        if t_model >= 2.0 {
+                            evals += self.extrapolate(prob, t_model);
+                        }
                     }
                 }
                 return (true, evals);
@@ -467,13 +493,16 @@ impl ProjectedNewton {
         s.is_finite().then_some(s.clamp(WALL_MIN_FRACTION, 0.9))
     }
 
-    /// After an accepted full step that beat its model, tries P(y + t·d) for t = 2, 4, … while
-    /// the objective keeps falling; `best` holds the best point. Returns the evaluations.
-    fn extrapolate(&mut self, prob: &mut (impl BoxProblem + ?Sized)) -> u32 {
+    /// After an accepted full step, tries P(y + t·d) for t = 2, 4, … up to `t_max` while the
+    /// objective keeps falling; `best` holds the best point. Returns the evaluations.
+    fn extrapolate(&mut self, prob: &mut (impl BoxProblem + ?Sized), t_max: f64) -> u32 {
         let mut evals = 0;
         let mut t = 1.0;
         while evals < MAX_TRIALS {
             t *= 2.0;
+            if t > t_max {
+                break;
+            }
             self.arc_point(t);
             if self.trial.y == self.best.y {
                 break;
@@ -639,5 +668,53 @@ mod tests {
         assert!(r.iterations < Settings::default().max_iterations, "{r:?}");
         assert!((y[0] - 1.0).abs() < 1e-3 && (y[1] - 1.0).abs() < 1e-3, "{r:?} at {y:?}");
         assert!((r.objective - 2.0).abs() < 1e-5, "{r:?}");
+    }
+
+    /// f = 1 + K·e^(−1.5s)·x² − λx + δ·e^(3s), s = ln ω ∈ [ln 1e-6, 0]: an active exact
+    /// penalty ω^(−α)·x² (α = 1.5) against a pull λ, and the δ·ω^β term, searched in ln ω as the
+    /// native backend does. Its Hessian is indefinite near ω's lower bound (the penalty is not
+    /// convex in (x, ln ω)), and the reduced objective 1 − λ²·e^(1.5s)/(4K) + δ·e^(3s) falls
+    /// almost linearly in s up to its minimiser, e^(1.5s*) = λ²/(8Kδ), s* = −9. The shift that
+    /// makes the Newton system positive definite set every step in s (~5e-4 at the start), and
+    /// without searching on the solve crept to the iteration cap at s ≈ −13.8, 4.6e-4 above
+    /// the optimum; it must converge at s*.
+    struct ShiftedCreep;
+    const CREEP_K: f64 = 1e-2;
+    const CREEP_LAMBDA: f64 = 5.16;
+    fn creep_delta() -> f64 {
+        CREEP_LAMBDA * CREEP_LAMBDA / (8.0 * CREEP_K * (1.5f64 * -9.0).exp())
+    }
+    impl BoxProblem for ShiftedCreep {
+        fn dim(&self) -> usize {
+            2
+        }
+        fn bounds(&self, l: &mut [f64], u: &mut [f64]) {
+            l.copy_from_slice(&[-1.0, 1e-6f64.ln()]);
+            u.copy_from_slice(&[1.0, 0.0]);
+        }
+        fn eval(&mut self, y: &[f64], need: Need, g: &mut [f64], h: &mut DMatrix<f64>) -> f64 {
+            let (x, s) = (y[0], y[1]);
+            let (w, d) = (CREEP_K * (-1.5 * s).exp(), creep_delta() * (3.0 * s).exp());
+            if need >= Need::Gradient {
+                g[0] = 2.0 * w * x - CREEP_LAMBDA;
+                g[1] = -1.5 * w * x * x + 3.0 * d;
+            }
+            if need >= Need::Hessian {
+                h[(0, 0)] = 2.0 * w;
+                h[(0, 1)] = -3.0 * w * x;
+                h[(1, 0)] = -3.0 * w * x;
+                h[(1, 1)] = 2.25 * w * x * x + 9.0 * d;
+            }
+            1.0 + w * x * x - CREEP_LAMBDA * x + d
+        }
+    }
+
+    #[test]
+    fn a_shift_limited_step_in_an_indefinite_model_is_searched_on() {
+        let mut s = ProjectedNewton::new(2, Settings::default());
+        let mut y = [0.0, 1e-6f64.ln()];
+        let r = s.solve(&mut ShiftedCreep, &mut y);
+        assert!(r.outcome.met_tolerance(), "{r:?} at {y:?}");
+        assert!((y[1] + 9.0).abs() < 1e-3, "{r:?} at {y:?}");
     }
 }
