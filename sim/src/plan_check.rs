@@ -20,11 +20,13 @@ fn tol(scale: f64) -> f64 {
     RELATIVE_TOLERANCE * (1.0 + scale)
 }
 
-fn within(name: &str, got: &Vec3, want: &Vec3, slack: &Vec3, scale: f64) -> Result<(), String> {
+/// `name` is only formatted on a failure: the check runs for every node of every plan, and
+/// naming each node up front was 1.4 % of a 10,000-UAV run's instructions.
+fn within(name: impl FnOnce() -> String, got: &Vec3, want: &Vec3, slack: &Vec3, scale: f64) -> Result<(), String> {
     for k in 0..3 {
         let d = (got[k] - want[k]).abs();
         if d.is_nan() || d > slack[k] + tol(scale) {
-            return Err(format!("{name}[{k}] is {:e}, expected {:e} (off by {d:e})", got[k], want[k]));
+            return Err(format!("{}[{k}] is {:e}, expected {:e} (off by {d:e})", name(), got[k], want[k]));
         }
     }
     Ok(())
@@ -34,19 +36,19 @@ fn within(name: &str, got: &Vec3, want: &Vec3, slack: &Vec3, scale: f64) -> Resu
 pub fn check_prediction(prediction: &Trajectory, start: &UavState, h: f64) -> Result<(), String> {
     let (p, v, a) = (&prediction.p, &prediction.v, &prediction.a);
     let zero = Vec3::zeros();
-    within("prediction.p[0]", &p[0], &start.p, &zero, start.p.norm())
+    within(|| "prediction.p[0]".into(), &p[0], &start.p, &zero, start.p.norm())
         .map_err(|e| format!("{e}: the prediction must start at the observed position"))?;
-    within("prediction.v[0]", &v[0], &start.v, &zero, start.v.norm())
+    within(|| "prediction.v[0]".into(), &v[0], &start.v, &zero, start.v.norm())
         .map_err(|e| format!("{e}: the prediction must start at the observed velocity"))?;
     for q in 0..a.len() {
         let dv = a[q] * h;
         let scale_v = v[q].norm() + dv.norm();
-        within(&format!("prediction.v[{}]", q + 1), &v[q + 1], &(v[q] + dv), &zero, scale_v)
+        within(|| format!("prediction.v[{}]", q + 1), &v[q + 1], &(v[q] + dv), &zero, scale_v)
             .map_err(|e| format!("{e}: v[q+1] = v[q] + h·a[q] with h = {h} s"))?;
         let half = a[q] * (0.25 * h * h);
         let band = half.map(f64::abs);
         let scale_p = p[q].norm() + (v[q] * h).norm();
-        within(&format!("prediction.p[{}]", q + 1), &p[q + 1], &(p[q] + v[q] * h + half), &band, scale_p)
+        within(|| format!("prediction.p[{}]", q + 1), &p[q + 1], &(p[q] + v[q] * h + half), &band, scale_p)
             .map_err(|e| format!("{e}: p[q+1] = p[q] + h·v[q] + c·h²·a[q], 0 ≤ c ≤ ½, with h = {h} s"))?;
     }
     Ok(())
