@@ -104,11 +104,12 @@ pub struct Summary {
 /// Reduces a run that holds every UAV's record at every step to its summary row: the
 /// records fed to a [`RunTally`] step by step, as the runner's streaming observers do.
 pub fn summarize(run: &RunRecord, scenario: &Scenario) -> Summary {
-    let mut tally = RunTally::new(scenario, run.n_uavs, run.control_period_s);
+    // The records are in memory already: the time columns need not spill.
+    let mut tally = RunTally::with_limit(scenario, run.n_uavs, run.control_period_s, usize::MAX);
     for step in run.records.chunks(run.n_uavs.max(1)) {
-        tally.push_step(step).expect("an in-memory column does not spill below its limit");
+        tally.push_step(step).expect("a column without a limit never spills, so never fails");
     }
-    tally.finish(run).expect("an in-memory column does not spill below its limit")
+    tally.finish(run).expect("a column without a limit never spills, so never fails")
 }
 
 /// The summary of a run, taken step by step, in memory bounded by the UAVs: the sums, minima
