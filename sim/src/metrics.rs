@@ -121,7 +121,6 @@ pub struct RunTally<'s> {
     scenario: &'s Scenario,
     dt: f64,
     formation: planners::scenario::FormationOffsets,
-    steps: usize,
     times: ValueColumn,
     solver_times: ValueColumn,
     compute: ComputeTally,
@@ -131,10 +130,12 @@ pub struct RunTally<'s> {
     min_sep: f64,
     fe_sum: f64,
     fe_n: usize,
-    cost: (f64, usize),
-    joint_cost: (f64, usize),
-    planar_cost: (f64, usize),
-    iterations: (f64, usize),
+    /// UAV-steps taken: the count of the four means below.
+    records: usize,
+    cost_sum: f64,
+    joint_cost_sum: f64,
+    planar_cost_sum: f64,
+    iterations_sum: f64,
     accumulated_cost: f64,
     control_effort: f64,
     parts: CostParts,
@@ -159,7 +160,6 @@ impl<'s> RunTally<'s> {
             scenario,
             dt: control_period_s,
             formation: scenario.formation_offsets(),
-            steps: 0,
             times: ValueColumn::with_limit(limit),
             solver_times: ValueColumn::with_limit(limit),
             compute: ComputeTally::with_limit(limit),
@@ -169,10 +169,11 @@ impl<'s> RunTally<'s> {
             min_sep: f64::INFINITY,
             fe_sum: 0.0,
             fe_n: 0,
-            cost: (0.0, 0),
-            joint_cost: (0.0, 0),
-            planar_cost: (0.0, 0),
-            iterations: (0.0, 0),
+            records: 0,
+            cost_sum: 0.0,
+            joint_cost_sum: 0.0,
+            planar_cost_sum: 0.0,
+            iterations_sum: 0.0,
             accumulated_cost: 0.0,
             control_effort: 0.0,
             parts: CostParts::default(),
@@ -198,10 +199,11 @@ impl<'s> RunTally<'s> {
             self.compute.push(r)?;
             self.min_obs = self.min_obs.min(r.min_obstacle_distance);
             clearance = clearance.min(r.min_obstacle_clearance);
-            add(&mut self.cost, r.trajectory_cost);
-            add(&mut self.joint_cost, r.joint_plan_cost);
-            add(&mut self.planar_cost, r.planar_trajectory_cost);
-            add(&mut self.iterations, r.iterations as f64);
+            self.records += 1;
+            self.cost_sum += r.trajectory_cost;
+            self.joint_cost_sum += r.joint_plan_cost;
+            self.planar_cost_sum += r.planar_trajectory_cost;
+            self.iterations_sum += r.iterations as f64;
             self.accumulated_cost += r.trajectory_cost * dt;
             self.control_effort += r.input.norm_squared() * dt;
             self.parts.add(&r.parts.scaled(dt));
@@ -213,7 +215,6 @@ impl<'s> RunTally<'s> {
         let states: Vec<planners::UavState> = step.iter().map(|r| r.state).collect();
         self.sample(first.time_s, &states, clearance);
         self.tracker.push_step(step, |_| {});
-        self.steps += 1;
         Ok(())
     }
 
@@ -259,7 +260,7 @@ impl<'s> RunTally<'s> {
             unusable_steps: self.unusable_steps,
             deadlocked: deadlock.is_some(),
         });
-        let ratio = |(s, n): (f64, usize)| if n == 0 { f64::NAN } else { s / n as f64 };
+        let per_record = |sum: f64| if self.records == 0 { f64::NAN } else { sum / self.records as f64 };
         Ok(Summary {
             planner: run.planner.clone(),
             scenario: run.scenario.clone(),
@@ -272,10 +273,10 @@ impl<'s> RunTally<'s> {
             makespan_s: self.arrival.makespan_s(run.reached),
             path_length_ratio: self.arrival.path_length_ratio(),
             steps: run.steps,
-            avg_trajectory_cost: ratio(self.cost),
-            avg_joint_plan_cost: ratio(self.joint_cost),
+            avg_trajectory_cost: per_record(self.cost_sum),
+            avg_joint_plan_cost: per_record(self.joint_cost_sum),
             accumulated_trajectory_cost: self.accumulated_cost / run.n_uavs as f64,
-            avg_planar_trajectory_cost: ratio(self.planar_cost),
+            avg_planar_trajectory_cost: per_record(self.planar_cost_sum),
             avg_step_time_s: times.mean,
             median_step_time_s: times.median,
             max_step_time_s: times.max,
@@ -310,7 +311,7 @@ impl<'s> RunTally<'s> {
             complexity: run.complexity.complexity,
             solver_failures: self.solver_failures,
             saturated_inputs: self.saturated_inputs,
-            mean_iterations: ratio(self.iterations),
+            mean_iterations: per_record(self.iterations_sum),
             plant: scenario.plant.kind().to_string(),
             tracking_error_mean_m: tracking.0,
             tracking_error_max_m: tracking.1,
@@ -318,12 +319,6 @@ impl<'s> RunTally<'s> {
             failure: run.failure.as_deref().map(|f| f.lines().map(str::trim).collect::<Vec<_>>().join(" | ")).unwrap_or_default(),
         })
     }
-}
-
-/// Adds `x` to a running (sum, count), the mean's terms in order.
-fn add(acc: &mut (f64, usize), x: f64) {
-    acc.0 += x;
-    acc.1 += 1;
 }
 
 /// The obstacles at the run's final time.
