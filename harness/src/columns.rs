@@ -100,6 +100,26 @@ pub mod summary {
         "mean over UAVs of (Σ over all steps of the UAV's compute time) ÷ `t_final_s`: the share of a computer that \
          planning takes; a centralized planner's joint time counts once per step (the one computer's duty)",
     );
+    pub const COMPUTE_PER_REPLAN_CPU_MEAN_S: Column = col(
+        "compute_per_replan_cpu_mean_s",
+        "s",
+        "`compute_per_replan_mean_s` on the CPU clock: the planning thread's CPU time (an external program's, plus the \
+         harness's side of the round trip), which time given to other processes does not inflate; compute-cost \
+         verdicts read it (docs/timing)",
+    );
+    pub const COMPUTE_PER_REPLAN_CPU_MEDIAN_S: Column =
+        col("compute_per_replan_cpu_median_s", "s", "median of a UAV's CPU time over the `replans` UAV-steps; NaN without any");
+    pub const COMPUTE_CPU_DUTY: Column = col("compute_cpu_duty", "", "`compute_duty` on the CPU clock");
+    pub const ITERATIONS_PER_REPLAN: Column = col(
+        "iterations_per_replan",
+        "",
+        "mean solver iterations (node expansions for a search) over the `replans` UAV-steps: work, which no machine load changes",
+    );
+    pub const EVALUATIONS_PER_REPLAN: Column = col(
+        "evaluations_per_replan",
+        "",
+        "mean objective-and-gradient evaluations of the NLP solve over the `replans` UAV-steps; 0 for planners without an NLP",
+    );
     pub const AVG_SOLVER_TIME_S: Column = col(
         "avg_solver_time_s",
         "s",
@@ -107,6 +127,8 @@ pub mod summary {
     );
     pub const MEDIAN_SOLVER_TIME_S: Column =
         col("median_solver_time_s", "s", "median of the numerical solve alone; NaN for planners without one");
+    pub const AVG_SOLVER_CPU_TIME_S: Column =
+        col("avg_solver_cpu_time_s", "s", "mean CPU time of the numerical solve alone; NaN for planners without one");
     pub const AVG_STEP_WALL_TIME_S: Column =
         col("avg_step_wall_time_s", "s", "mean over steps of the wall time of the planner's whole `plan` call (all UAVs)");
     pub const P99_STEP_WALL_TIME_S: Column =
@@ -175,6 +197,26 @@ pub mod summary {
         "the process's VmHWM read after the run (a process high-water mark: with `parallel = false` and runs in ascending \
          size it is the run's own peak or an earlier larger one)",
     );
+    pub const TIMING_REPEATS: Column = col(
+        "timing_repeats",
+        "",
+        "flights of this run whose clocks the timing columns summarize: 1, or the `[timing]` mode's repeats, each timing \
+         column then the median over them (docs/timing)",
+    );
+    pub const COMPUTE_PER_REPLAN_MEAN_LO_S: Column = col(
+        "compute_per_replan_mean_lo_s",
+        "s",
+        "low end of the 95 % percentile-bootstrap interval of `compute_per_replan_mean_s` over the repeats; NaN when flown once",
+    );
+    pub const COMPUTE_PER_REPLAN_MEAN_HI_S: Column =
+        col("compute_per_replan_mean_hi_s", "s", "high end of the same interval; NaN when flown once");
+    pub const COMPUTE_PER_REPLAN_CPU_MEAN_LO_S: Column = col(
+        "compute_per_replan_cpu_mean_lo_s",
+        "s",
+        "low end of the 95 % percentile-bootstrap interval of `compute_per_replan_cpu_mean_s` over the repeats; NaN when flown once",
+    );
+    pub const COMPUTE_PER_REPLAN_CPU_MEAN_HI_S: Column =
+        col("compute_per_replan_cpu_mean_hi_s", "s", "high end of the same interval; NaN when flown once");
     pub const PLANT: Column = col("plant", "", "the scenario's plant");
     pub const TRACKING_ERROR_MEAN_M: Column = col("tracking_error_mean_m", "m", "mean one-step plan-vs-flight position error");
     pub const TRACKING_ERROR_MAX_M: Column = col("tracking_error_max_m", "m", "maximum one-step plan-vs-flight position error");
@@ -213,8 +255,14 @@ pub mod summary {
         COMPUTE_PER_REPLAN_P99_S,
         COMPUTE_PER_REPLAN_MAX_S,
         COMPUTE_DUTY,
+        COMPUTE_PER_REPLAN_CPU_MEAN_S,
+        COMPUTE_PER_REPLAN_CPU_MEDIAN_S,
+        COMPUTE_CPU_DUTY,
+        ITERATIONS_PER_REPLAN,
+        EVALUATIONS_PER_REPLAN,
         AVG_SOLVER_TIME_S,
         MEDIAN_SOLVER_TIME_S,
+        AVG_SOLVER_CPU_TIME_S,
         AVG_STEP_WALL_TIME_S,
         P99_STEP_WALL_TIME_S,
         MIN_OBSTACLE_DISTANCE,
@@ -239,6 +287,11 @@ pub mod summary {
         SATURATED_INPUTS,
         MEAN_ITERATIONS,
         PEAK_RSS_MIB,
+        TIMING_REPEATS,
+        COMPUTE_PER_REPLAN_MEAN_LO_S,
+        COMPUTE_PER_REPLAN_MEAN_HI_S,
+        COMPUTE_PER_REPLAN_CPU_MEAN_LO_S,
+        COMPUTE_PER_REPLAN_CPU_MEAN_HI_S,
         PLANT,
         TRACKING_ERROR_MEAN_M,
         TRACKING_ERROR_MAX_M,
@@ -265,7 +318,12 @@ pub mod step {
     pub const INPUT_SATURATED: Column = col("input_saturated", "", "the actuator box clipped the input");
     pub const PHI_C_RAD: Column = col("phi_c_rad", "rad", "commanded roll");
     pub const THETA_C_RAD: Column = col("theta_c_rad", "rad", "commanded pitch");
-    pub const COMPUTE_TIME_S: Column = col("compute_time_s", "s", "the UAV's compute time for this step");
+    pub const COMPUTE_TIME_S: Column = col("compute_time_s", "s", "the UAV's compute time for this step (wall clock)");
+    pub const COMPUTE_CPU_TIME_S: Column = col(
+        "compute_cpu_time_s",
+        "s",
+        "the same span on the CPU clock (the planning thread's, or the external program's plus the harness's side)",
+    );
     pub const JOINT_TIMING: Column =
         col("joint_timing", "", "the compute time is one joint solve shared by every UAV of the step (centralized planners)");
     pub const REPLANNED: Column = col(
@@ -276,8 +334,10 @@ pub mod step {
     );
     pub const SOLVER_TIME_S: Column =
         col("solver_time_s", "s", "the numerical solve alone within the compute time; NaN for planners without one");
+    pub const SOLVER_CPU_TIME_S: Column = col("solver_cpu_time_s", "s", "the numerical solve alone on the CPU clock; NaN without one");
     pub const STEP_WALL_TIME_S: Column = col("step_wall_time_s", "s", "wall time of the planner's whole `plan` call (all UAVs)");
-    pub const ITERATIONS: Column = col("iterations", "", "solver iterations");
+    pub const ITERATIONS: Column = col("iterations", "", "solver iterations (node expansions for a search)");
+    pub const EVALUATIONS: Column = col("evaluations", "", "objective-and-gradient evaluations of the NLP solve; 0 without one");
     pub const STATUS: Column = col("status", "", "the solver's status (docs/statistics)");
     pub const OBJECTIVE: Column = col("objective", "", "the solver's objective (penalized)");
     pub const TRAJECTORY_COST: Column = col("trajectory_cost", "", "J_i(t) of the plan made at this step");
@@ -317,11 +377,14 @@ pub mod step {
         PHI_C_RAD,
         THETA_C_RAD,
         COMPUTE_TIME_S,
+        COMPUTE_CPU_TIME_S,
         JOINT_TIMING,
         REPLANNED,
         SOLVER_TIME_S,
+        SOLVER_CPU_TIME_S,
         STEP_WALL_TIME_S,
         ITERATIONS,
+        EVALUATIONS,
         STATUS,
         OBJECTIVE,
         TRAJECTORY_COST,

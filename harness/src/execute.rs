@@ -1,6 +1,11 @@
 //! Running a whole experiment: every run (planner × sweep value × seed) in closed loop, in
 //! parallel across cores unless the experiment asks otherwise, then the results folder.
 //!
+//! An experiment in timing mode (`[timing]`, [`crate::experiment::timing_mode`]) flies each
+//! run `repeats` times, one flight at a time on one pinned CPU, in a seeded interleaved order;
+//! it keeps repeat 0's records and step rows and the medians of every repeat's clocks, and
+//! writes each repeat's readings to `timing_repeats.csv`.
+//!
 //! An experiment whose results folder already holds a manifest with the same fingerprint
 //! (experiment and scenario file hashes, swarmbench version, git revision) is skipped unless
 //! `force` is set, so an interrupted `make reproduce` resumes where it stopped.
@@ -183,7 +188,7 @@ fn run_one(
     };
     let t0 = Instant::now();
     let record = run(&spec.scenario, planner.as_mut(), &spec.label, &opts, &mut stream)?;
-    let identity = RunIdentity { run: k, sweep: spec.sweep.clone(), peak_rss_bytes: crate::platform::rss::peak_rss_bytes() };
+    let identity = RunIdentity { run: k, sweep: spec.sweep.clone(), peak_rss_bytes: crate::platform::rss::peak_rss_bytes(), timing: None };
     let summary = stream.tally.finish(&record).map_err(Error::io("reading a run's spilled compute times"))?;
     let step_parts = stream.steps.finish()?;
     Ok(RunResult { entry: RunEntry { identity, record }, summary, step_parts, wall_s: t0.elapsed().as_secs_f64() })
@@ -242,8 +247,8 @@ pub fn execute(exp: &Experiment, opts: &ExecuteOptions) -> Result<Outcome> {
     };
     let done = Mutex::new(());
     let build_context = planners::BuildContext { run_dir: Some(stage.path().join("logs")), ..Experiment::build_context(&exp.file) };
-    let body = |(k, spec): (usize, &RunSpec)| -> Result<RunResult> {
-        let r = run_one(k, spec, &build_context, stage.path(), dump(k, spec), exp);
+    let body = |(k, spec): (usize, &RunSpec), stage_dir: &Path| -> Result<RunResult> {
+        let r = run_one(k, spec, &build_context, stage_dir, dump(k, spec), exp);
         let _g = done.lock();
         progress.bar.inc(1);
         progress.tick(&spec.label);
@@ -256,9 +261,26 @@ pub fn execute(exp: &Experiment, opts: &ExecuteOptions) -> Result<Outcome> {
     } else {
         None
     };
-    let (results, isolation): (Vec<Result<RunResult>>, _) = match pool {
-        Some((pool, isolation)) => (pool.install(|| selected.par_iter().map(|(k, s)| body((*k, *s))).collect()), isolation),
-        None => (selected.iter().map(|(k, s)| body((*k, *s))).collect(), crate::platform::cpu_pinning::Isolation::serial()),
+    let mut repeat_rows = Vec::new();
+    let (results, isolation): (Vec<Result<RunResult>>, _) = match (exp.timing, pool) {
+        (Some(mode), _) => {
+            progress.bar.set_length((selected.len() * mode.repeats) as u64);
+            let (pool, isolation) =
+                crate::platform::cpu_pinning::single_pinned_pool().map_err(Error::io("starting the pinned timing worker".to_string()))?;
+            let scratch = stage.path().join(".repeats");
+            let flown = pool.install(|| fly_repeated(mode, &selected, &body, stage.path(), &scratch));
+            // The repeats' step part files were only written to be measured alike.
+            let _ = std::fs::remove_dir_all(&scratch);
+            let (results, rows) = flown?;
+            repeat_rows = rows;
+            (results, isolation)
+        }
+        (None, Some((pool, isolation))) => {
+            (pool.install(|| selected.par_iter().map(|(k, s)| body((*k, *s), stage.path())).collect()), isolation)
+        }
+        (None, None) => {
+            (selected.iter().map(|(k, s)| body((*k, *s), stage.path())).collect(), crate::platform::cpu_pinning::Isolation::serial())
+        }
     };
     progress.bar.finish_and_clear();
     let mut runs = Vec::with_capacity(results.len());
@@ -287,6 +309,9 @@ pub fn execute(exp: &Experiment, opts: &ExecuteOptions) -> Result<Outcome> {
     let scenarios: Vec<_> = selected.iter().map(|(_, r)| r.scenario.clone()).collect();
     let families: Vec<_> = selected.iter().map(|(_, r)| r.family.clone()).collect();
     write_results(stage.path(), &exp.name, &exp.description, &scenarios, &identities, &summaries, &step_parts, &families)?;
+    if exp.timing.is_some() {
+        crate::results::output::write_file(&stage.path().join(TIMING_REPEATS_CSV), &timing_repeats_csv(&repeat_rows)?)?;
+    }
     crate::render::experiment_figures::write(stage.path(), exp, &scenarios, &identities, &runs, &summaries)?;
     if exp.family.is_some() {
         let rows = crate::results::output::summary_rows(&identities, &summaries, &families);
@@ -327,6 +352,82 @@ pub fn execute(exp: &Experiment, opts: &ExecuteOptions) -> Result<Outcome> {
     };
     stage.commit(&manifest)?;
     Ok(Outcome::Ran(summaries))
+}
+
+/// The file of an experiment in timing mode with one row per flight.
+pub const TIMING_REPEATS_CSV: &str = "timing_repeats.csv";
+
+/// Flies run k of the experiment into a staging folder.
+type FlyOne<'a> = dyn Fn((usize, &RunSpec), &Path) -> Result<RunResult> + Sync + 'a;
+
+/// Flies every selected run `mode.repeats` times in the mode's interleaved order, on the
+/// calling thread (the pinned timing worker). Repeat 0 of each run flies into the staging
+/// folder `stage`; the others into `scratch`. Returns each run's result, its summary merged over its
+/// repeats and its identity carrying their intervals, and one row per flight.
+fn fly_repeated(
+    mode: crate::experiment::timing_mode::TimingMode,
+    selected: &[(usize, &RunSpec)],
+    body: &FlyOne<'_>,
+    stage: &Path,
+    scratch: &Path,
+) -> Result<(Vec<Result<RunResult>>, Vec<crate::results::repeats::RepeatRow>)> {
+    use crate::results::repeats::{differing_flight, merged, RepeatRow};
+    let n = selected.len();
+    let mut first: Vec<Option<RunResult>> = (0..n).map(|_| None).collect();
+    let mut summaries: Vec<Vec<Option<Summary>>> = vec![vec![None; mode.repeats]; n];
+    let mut rows = Vec::with_capacity(n * mode.repeats);
+    for (position, (i, r)) in mode.order(n).into_iter().enumerate() {
+        let (k, spec) = selected[i];
+        let load_1min = manifest::load_average().map_or(f64::NAN, |l| l[0]);
+        let dir = if r == 0 { stage.to_path_buf() } else { scratch.join(format!("repeat{r}")) };
+        let result = body((k, spec), &dir)?;
+        rows.push(RepeatRow { run: k, planner: spec.label.clone(), repeat: r, position, load_1min, summary: result.summary.clone() });
+        summaries[i][r] = Some(result.summary.clone());
+        if r == 0 {
+            first[i] = Some(result);
+        }
+    }
+    let mut results = Vec::with_capacity(n);
+    for (i, (k, spec)) in selected.iter().enumerate() {
+        let all: Vec<Summary> = summaries[i].iter().map(|s| s.clone().expect("every flight flown")).collect();
+        if let Some(why) = all.iter().enumerate().skip(1).find_map(|(r, s)| differing_flight(&spec.label, &all[0], s, r)) {
+            return Err(Error::Run(format!("run {k}: {why}")));
+        }
+        let mut result = first[i].take().expect("repeat 0 flown");
+        let (summary, timing) = merged(&all, *k as u64);
+        result.summary = summary;
+        result.entry.identity.timing = Some(timing);
+        results.push(Ok(result));
+    }
+    rows.sort_by_key(|r| (r.run, r.repeat));
+    Ok((results, rows))
+}
+
+/// `timing_repeats.csv`: per flight its run, planner, repeat, place in the order, the load
+/// before it, and its clocks and work per replan.
+fn timing_repeats_csv(rows: &[crate::results::repeats::RepeatRow]) -> Result<Vec<u8>> {
+    use crate::columns::summary as S;
+    use sim::cell::Cell;
+    let table: Vec<sim::cell::Row> = rows
+        .iter()
+        .map(|r| {
+            let s = &r.summary;
+            vec![
+                (S::RUN.name.into(), Cell::I64(r.run as i64)),
+                (S::PLANNER.name.into(), Cell::Str(r.planner.clone())),
+                ("repeat".into(), Cell::I64(r.repeat as i64)),
+                ("position".into(), Cell::I64(r.position as i64)),
+                ("load_1min".into(), Cell::F64(r.load_1min)),
+                (S::COMPUTE_PER_REPLAN_MEAN_S.name.into(), Cell::F64(s.compute_per_replan_mean_s)),
+                (S::COMPUTE_PER_REPLAN_CPU_MEAN_S.name.into(), Cell::F64(s.compute_per_replan_cpu_mean_s)),
+                (S::COMPUTE_PER_REPLAN_CPU_MEDIAN_S.name.into(), Cell::F64(s.compute_per_replan_cpu_median_s)),
+                (S::ITERATIONS_PER_REPLAN.name.into(), Cell::F64(s.iterations_per_replan)),
+                (S::EVALUATIONS_PER_REPLAN.name.into(), Cell::F64(s.evaluations_per_replan)),
+                (S::AVG_STEP_WALL_TIME_S.name.into(), Cell::F64(s.avg_step_wall_time_s)),
+            ]
+        })
+        .collect();
+    Ok(crate::results::tables::csv_bytes(&mut crate::results::tables::frame(&table)?)?)
 }
 
 fn display(p: &Path) -> String {

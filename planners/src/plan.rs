@@ -1,6 +1,7 @@
 //! What a planner computes for one UAV at one step, and how that step's solve ended.
 
 use crate::geometry::Vec3;
+use crate::timing::Elapsed;
 use crate::trajectory::Trajectory;
 use serde::{Deserialize, Serialize};
 
@@ -57,13 +58,19 @@ pub struct Plan {
     pub input: Vec3,
     /// The predicted trajectory on the scenario's stage grid, starting at the current state.
     pub prediction: Trajectory,
+    /// The solver's iterations (Newton or interior-point iterations of an NLP, interior-point
+    /// iterations of a QP, node expansions of a search), 0 for a closed-form law.
     pub iterations: u32,
+    /// Evaluations of the objective and its gradient in an NLP solve (a line search's trial
+    /// points included), 0 where the method has none (QPs, searches, closed forms): with
+    /// `iterations`, the solve's work count, which no machine load can change.
+    pub evaluations: u32,
     pub status: SolveStatus,
     /// The solver's objective at the returned point (penalized), NaN if none.
     pub objective: f64,
-    /// Seconds of the numerical solve alone (measured with `timing::time_solver`), for planners
-    /// that have one; `None` for closed-form laws and searches.
-    pub solver_time_s: Option<f64>,
+    /// Time of the numerical solve alone, wall and CPU (measured with `timing::time_solver`),
+    /// for planners that have one; `None` for closed-form laws.
+    pub solver_time: Option<Elapsed>,
     /// Whether the planner planned at this step: solved its problem, ran its search or
     /// evaluated its law on this observation. `false` on a step that only follows an earlier
     /// plan (`luis_qp` and `bvc` between two solves hold the last plan's zero-order-hold
@@ -77,12 +84,30 @@ pub struct Plan {
 impl Plan {
     /// The plan of a closed-form law (no solver, no iterations) that planned at this step.
     pub fn closed_form(input: Vec3, prediction: Trajectory) -> Self {
-        Self { input, prediction, iterations: 0, status: SolveStatus::Converged, objective: f64::NAN, solver_time_s: None, replanned: true }
+        Self {
+            input,
+            prediction,
+            iterations: 0,
+            evaluations: 0,
+            status: SolveStatus::Converged,
+            objective: f64::NAN,
+            solver_time: None,
+            replanned: true,
+        }
     }
 
-    /// The backup law's plan after the planner's own solve failed (`solver_time_s`: that
+    /// The backup law's plan after the planner's own solve failed (`solver_time`: that
     /// solve's time, if one ran at this step).
-    pub fn backup(input: Vec3, prediction: Trajectory, solver_time_s: Option<f64>) -> Self {
-        Self { input, prediction, iterations: 0, status: SolveStatus::Failed, objective: f64::NAN, solver_time_s, replanned: true }
+    pub fn backup(input: Vec3, prediction: Trajectory, solver_time: Option<Elapsed>) -> Self {
+        Self {
+            input,
+            prediction,
+            iterations: 0,
+            evaluations: 0,
+            status: SolveStatus::Failed,
+            objective: f64::NAN,
+            solver_time,
+            replanned: true,
+        }
     }
 }

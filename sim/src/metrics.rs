@@ -57,9 +57,18 @@ pub struct Summary {
     pub compute_per_replan_p99_s: f64,
     pub compute_per_replan_max_s: f64,
     pub compute_duty: f64,
+    /// The same per replan and duty on the CPU clock, and the work per replan
+    /// ([`crate::compute`]): what a loaded machine does not change.
+    pub compute_per_replan_cpu_mean_s: f64,
+    pub compute_per_replan_cpu_median_s: f64,
+    pub compute_cpu_duty: f64,
+    pub iterations_per_replan: f64,
+    pub evaluations_per_replan: f64,
     /// Mean and median of the solver-only time (`solver_time_s`), NaN for planners without one.
     pub avg_solver_time_s: f64,
     pub median_solver_time_s: f64,
+    /// Mean of the solver-only CPU time (`solver_cpu_time_s`), NaN without one.
+    pub avg_solver_cpu_time_s: f64,
     /// Mean over steps of the wall time of the planner's whole `plan` call (all UAVs).
     pub avg_step_wall_time_s: f64,
     pub p99_step_wall_time_s: f64,
@@ -101,6 +110,33 @@ pub struct Summary {
     pub failure: String,
 }
 
+impl Summary {
+    /// The summary with every clock reading zeroed (wall and CPU times), the work counts
+    /// kept: what two flights of a deterministic planner must share bit for bit, whatever
+    /// the machine's load.
+    pub fn without_times(&self) -> Summary {
+        Summary {
+            avg_step_time_s: 0.0,
+            median_step_time_s: 0.0,
+            max_step_time_s: 0.0,
+            p99_step_time_s: 0.0,
+            compute_per_replan_mean_s: 0.0,
+            compute_per_replan_p99_s: 0.0,
+            compute_per_replan_max_s: 0.0,
+            compute_duty: 0.0,
+            compute_per_replan_cpu_mean_s: 0.0,
+            compute_per_replan_cpu_median_s: 0.0,
+            compute_cpu_duty: 0.0,
+            avg_solver_time_s: 0.0,
+            median_solver_time_s: 0.0,
+            avg_solver_cpu_time_s: 0.0,
+            avg_step_wall_time_s: 0.0,
+            p99_step_wall_time_s: 0.0,
+            ..self.clone()
+        }
+    }
+}
+
 /// Reduces a run that holds every UAV's record at every step to its summary row: the
 /// records fed to a [`RunTally`] step by step, as the runner's streaming observers do.
 pub fn summarize(run: &RunRecord, scenario: &Scenario) -> Summary {
@@ -123,6 +159,7 @@ pub struct RunTally<'s> {
     formation: planners::scenario::FormationOffsets,
     times: ValueColumn,
     solver_times: ValueColumn,
+    solver_cpu: (f64, usize),
     compute: ComputeTally,
     wall: Vec<f64>,
     safety_samples: Vec<SafetySample>,
@@ -162,6 +199,7 @@ impl<'s> RunTally<'s> {
             formation: scenario.formation_offsets(),
             times: ValueColumn::with_limit(limit),
             solver_times: ValueColumn::with_limit(limit),
+            solver_cpu: (0.0, 0),
             compute: ComputeTally::with_limit(limit),
             wall: Vec::new(),
             safety_samples: Vec::new(),
@@ -195,6 +233,10 @@ impl<'s> RunTally<'s> {
             self.times.push(r.compute_time_s)?;
             if !r.solver_time_s.is_nan() {
                 self.solver_times.push(r.solver_time_s)?;
+            }
+            if !r.solver_cpu_time_s.is_nan() {
+                self.solver_cpu.0 += r.solver_cpu_time_s;
+                self.solver_cpu.1 += 1;
             }
             self.compute.push(r)?;
             self.min_obs = self.min_obs.min(r.min_obstacle_distance);
@@ -286,8 +328,14 @@ impl<'s> RunTally<'s> {
             compute_per_replan_p99_s: compute.per_replan_p99_s,
             compute_per_replan_max_s: compute.per_replan_max_s,
             compute_duty: compute.duty,
+            compute_per_replan_cpu_mean_s: compute.per_replan_cpu_mean_s,
+            compute_per_replan_cpu_median_s: compute.per_replan_cpu_median_s,
+            compute_cpu_duty: compute.cpu_duty,
+            iterations_per_replan: compute.iterations_per_replan,
+            evaluations_per_replan: compute.evaluations_per_replan,
             avg_solver_time_s: solver.mean,
             median_solver_time_s: solver.median,
+            avg_solver_cpu_time_s: if self.solver_cpu.1 == 0 { f64::NAN } else { self.solver_cpu.0 / self.solver_cpu.1 as f64 },
             avg_step_wall_time_s: mean(self.wall.iter().copied()),
             p99_step_wall_time_s: percentile(&self.wall, 99.0),
             min_obstacle_distance: self.min_obs,

@@ -25,6 +25,10 @@ pub struct StepRecord {
     /// problem building, solve and fallback included; the joint step's time if
     /// `joint_timing`.
     pub compute_time_s: f64,
+    /// CPU time of the same span: the planning thread's (`CLOCK_THREAD_CPUTIME_ID`), or an
+    /// external program's threads' over its step. Unlike `compute_time_s`, time the OS gave
+    /// the core to another process is not in it.
+    pub compute_cpu_time_s: f64,
     /// Whether `compute_time_s` is a centralized planner's joint time (the same for every UAV).
     pub joint_timing: bool,
     /// Whether the planner planned at this step rather than follow an earlier plan
@@ -32,10 +36,14 @@ pub struct StepRecord {
     pub replanned: bool,
     /// Seconds of the numerical solve alone, NaN for planners without one.
     pub solver_time_s: f64,
+    /// CPU seconds of the same solve, NaN for planners without one.
+    pub solver_cpu_time_s: f64,
     /// Wall time of the planner's whole `plan` call at this step (all UAVs; the same value in
     /// every UAV's record of the step).
     pub step_wall_time_s: f64,
     pub iterations: u32,
+    /// Objective and gradient evaluations of the step's NLP solve (`planners::Plan::evaluations`).
+    pub evaluations: u32,
     pub status: SolveStatus,
     /// The planner's own objective (penalized for the NMPC planners), NaN if none.
     pub objective: f64,
@@ -63,6 +71,20 @@ pub struct StepRecord {
     pub neighbour_distances: Vec<f64>,
     /// Predicted positions at the N + 1 nodes of the plan (empty when not recorded).
     pub prediction: Vec<Vec3>,
+}
+
+impl StepRecord {
+    /// The record with its clock readings zeroed (wall and CPU), the work counts kept.
+    pub fn without_times(&self) -> StepRecord {
+        StepRecord {
+            compute_time_s: 0.0,
+            compute_cpu_time_s: 0.0,
+            solver_time_s: 0.0,
+            solver_cpu_time_s: 0.0,
+            step_wall_time_s: 0.0,
+            ..self.clone()
+        }
+    }
 }
 
 /// Everything one closed-loop run produced.

@@ -160,3 +160,58 @@ fn three_merged_shards_equal_the_unsharded_result() {
     // Two shards of the same run cannot be merged.
     assert!(merge(&[dirs[0].clone(), dirs[0].clone()], &d.path().join("bad")).is_err());
 }
+
+/// The timing mode flies every run `repeats` times in an interleaved order on one pinned CPU:
+/// one summary row per run whose timing columns are medians with intervals around them, one
+/// `timing_repeats.csv` row per flight, and every column that is not a clock identical to
+/// the same experiment flown once.
+#[test]
+fn the_timing_mode_repeats_interleaves_and_leaves_the_flights_as_they_are() {
+    let d = tempfile::tempdir().unwrap();
+    write(d.path(), "s.toml", &short(0.6, ""));
+    let body =
+        "scenario = \"s.toml\"\n[sweep]\nparameter = \"scenario.horizon.segments\"\nvalues = [1, 2, 5]\n[[planner]]\nkind = \"dnmpc\"\n";
+    let once = Experiment::load(&write(d.path(), "once.toml", &format!("name = \"once\"\n{body}"))).unwrap();
+    let timed =
+        Experiment::load(&write(d.path(), "timed.toml", &format!("name = \"timed\"\n{body}[timing]\nrepeats = 3\norder_seed = 4\n")))
+            .unwrap();
+    assert_eq!(timed.timing.map(|t| t.repeats), Some(3));
+    let opts = ExecuteOptions { out: d.path().into(), ..Default::default() };
+    let Outcome::Ran(a) = execute(&once, &opts).unwrap() else { panic!() };
+    let Outcome::Ran(b) = execute(&timed, &opts).unwrap() else { panic!() };
+    assert_eq!(a.len(), 3);
+    // Debug text compares NaN columns as equal.
+    let untimed = |v: &[sim::metrics::Summary]| v.iter().map(|s| format!("{:?}", s.without_times())).collect::<Vec<_>>();
+    assert_eq!(untimed(&a), untimed(&b));
+    assert!(b.iter().all(|s| s.compute_per_replan_cpu_mean_s > 0.0 && s.evaluations_per_replan > 0.0), "{b:?}");
+
+    let dir = d.path().join("timed");
+    use polars::prelude::SerReader;
+    let summary =
+        polars::prelude::CsvReadOptions::default().try_into_reader_with_file_path(Some(dir.join("summary.csv"))).unwrap().finish().unwrap();
+    let col = |c: &str| summary.column(c).unwrap().cast(&polars::prelude::DataType::Float64).unwrap().f64().unwrap().to_vec();
+    assert!(col("timing_repeats").iter().all(|r| *r == Some(3.0)));
+    for (clock, lo, hi) in [
+        ("compute_per_replan_cpu_mean_s", "compute_per_replan_cpu_mean_lo_s", "compute_per_replan_cpu_mean_hi_s"),
+        ("compute_per_replan_mean_s", "compute_per_replan_mean_lo_s", "compute_per_replan_mean_hi_s"),
+    ] {
+        for ((m, l), h) in col(clock).iter().zip(col(lo)).zip(col(hi)) {
+            let (m, l, h) = (m.unwrap(), l.unwrap(), h.unwrap());
+            assert!(l <= m && m <= h, "{clock}: {l} ≤ {m} ≤ {h}");
+        }
+    }
+    let repeats = std::fs::read_to_string(dir.join("timing_repeats.csv")).unwrap();
+    let header: Vec<&str> = repeats.lines().next().unwrap().split(',').collect();
+    let at = |name: &str| header.iter().position(|h| *h == name).unwrap();
+    let rows: Vec<Vec<&str>> = repeats.lines().skip(1).map(|l| l.split(',').collect()).collect();
+    assert_eq!(rows.len(), 9, "{repeats}");
+    let mut positions: Vec<usize> = rows.iter().map(|r| r[at("position")].parse().unwrap()).collect();
+    let order: Vec<usize> = positions.clone();
+    positions.sort_unstable();
+    assert_eq!(positions, (0..9).collect::<Vec<_>>());
+    // Not flown in sweep order: rows are listed by (run, repeat), their positions are shuffled.
+    assert_ne!(order, (0..9).collect::<Vec<_>>());
+    let manifest = std::fs::read_to_string(dir.join("manifest.json")).unwrap();
+    assert!(manifest.contains("timing mode: one flight at a time"), "{manifest}");
+    assert!(!dir.join(".repeats").exists());
+}

@@ -16,21 +16,7 @@ fn flight(s: &Scenario, params: toml::Table) -> Summary {
 
 /// The summary without its timing columns (wall times differ from run to run).
 fn untimed(s: &Summary) -> Summary {
-    Summary {
-        avg_step_time_s: 0.0,
-        median_step_time_s: 0.0,
-        max_step_time_s: 0.0,
-        p99_step_time_s: 0.0,
-        avg_solver_time_s: 0.0,
-        median_solver_time_s: 0.0,
-        avg_step_wall_time_s: 0.0,
-        p99_step_wall_time_s: 0.0,
-        compute_per_replan_mean_s: 0.0,
-        compute_per_replan_p99_s: 0.0,
-        compute_per_replan_max_s: 0.0,
-        compute_duty: 0.0,
-        ..s.clone()
-    }
+    s.without_times()
 }
 
 /// A radius larger than the arena, obstacle culling off, and 2 threads all leave the paper
@@ -115,11 +101,7 @@ fn radius_swarm(radius_m: f64, cap: f64) -> Scenario {
 fn untimed_records(s: &Scenario, params: toml::Table) -> (Vec<sim::records::StepRecord>, planners::Complexity) {
     let mut p = sim::registry::planner("dnmpc", s, &params).unwrap();
     let rec = run(s, p.as_mut(), "dnmpc", &RunOptions::default(), &mut Quiet).unwrap();
-    let recs = rec
-        .records
-        .iter()
-        .map(|r| sim::records::StepRecord { compute_time_s: 0.0, solver_time_s: 0.0, step_wall_time_s: 0.0, ..r.clone() })
-        .collect();
+    let recs = rec.records.iter().map(sim::records::StepRecord::without_times).collect();
     (recs, rec.complexity)
 }
 

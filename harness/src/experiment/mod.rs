@@ -16,6 +16,11 @@
 //! full_max_run_wall_s = 600.0             # optional: the limit of the full set (--full),
 //!                                         # where there is time for slow planners
 //!
+//! [timing]                                # optional: the timing mode (timing_mode): every
+//! repeats = 5                             # run flown 5 times, one at a time on one pinned
+//!                                         # CPU, in a seeded interleaved order; `parallel`
+//!                                         # is then ignored
+//!
 //! [comm]                                  # communication model (default: ideal)
 //! delay_s = 0.0
 //! loss_probability = 0.0
@@ -47,6 +52,7 @@ pub mod memory_estimate;
 pub mod runs;
 pub mod scenario_gen;
 pub mod sweep;
+pub mod timing_mode;
 
 use families::FamilySpec;
 use planners::error::{from_toml, read_file};
@@ -86,6 +92,8 @@ struct ExperimentFile {
     sweep: Option<SweepFile>,
     #[serde(default)]
     family: Option<toml::Table>,
+    #[serde(default)]
+    timing: Option<timing_mode::TimingFile>,
     #[serde(rename = "planner")]
     planners: Vec<PlannerSpec>,
 }
@@ -119,6 +127,8 @@ pub struct Experiment {
     pub export_trajectories: bool,
     /// The per-run wall-clock limit of this size, s ([`sim::wall_cap`]); `None`: none.
     pub max_run_wall_s: Option<f64>,
+    /// The timing mode (`[timing]`): repeated, interleaved, serial pinned flights.
+    pub timing: Option<timing_mode::TimingMode>,
     pub sweep: Option<Sweep>,
     /// The `[family]` section as written (before any sweep override).
     pub family: Option<FamilySpec>,
@@ -259,6 +269,7 @@ impl Experiment {
         validate_planner_kinds(file, &raw.planners)?;
         let sweep = raw.sweep.map(|s| Sweep::resolve(file, s, raw.family.is_some())).transpose()?;
         let family = raw.family.as_ref().map(FamilySpec::from_table).transpose().map_err(|e| bad(file, e.field, e.reason))?;
+        let timing = raw.timing.map(|t| t.validate()).transpose().map_err(|e| bad(file, e.field, e.reason))?;
         let seeds = if raw.seeds.is_empty() { vec![raw.seed] } else { raw.seeds.clone() };
         let plan = Plan {
             file,
@@ -287,6 +298,7 @@ impl Experiment {
             record_predictions: raw.record_predictions,
             export_trajectories: raw.export_trajectories,
             max_run_wall_s: raw.max_run_wall_s,
+            timing,
             sweep,
             family,
             planners: raw.planners,

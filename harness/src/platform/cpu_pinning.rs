@@ -87,6 +87,34 @@ pub fn pinned_pool(jobs: Option<usize>) -> std::io::Result<Option<(rayon::Thread
     Ok(Some((pool, Isolation { workers, pinned_cpus: chosen, description })))
 }
 
+/// One worker pinned to the last allowed CPU (the first takes more of the machine's
+/// interrupts), for the timing mode's serial flights; unpinned, and said so, where the kernel
+/// gives no CPU list.
+pub fn single_pinned_pool() -> std::io::Result<(rayon::ThreadPool, Isolation)> {
+    let cpu = allowed_cpus().last().copied();
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(1)
+        .thread_name(|_| "swarmbench-timing".into())
+        .start_handler(move |_| {
+            if let Some(c) = cpu
+                && let Err(e) = pin_current_thread(c)
+            {
+                eprintln!("swarmbench: could not pin the timing worker to CPU {c}: {e}");
+            }
+        })
+        .build()
+        .map_err(std::io::Error::other)?;
+    let isolation = match cpu {
+        Some(c) => Isolation {
+            workers: 1,
+            pinned_cpus: vec![c],
+            description: format!("timing mode: one flight at a time, pinned to CPU {c} (sched_setaffinity), in a seeded interleaved order"),
+        },
+        None => Isolation { workers: 1, pinned_cpus: Vec::new(), description: "timing mode: one flight at a time, unpinned".into() },
+    };
+    Ok((pool, isolation))
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

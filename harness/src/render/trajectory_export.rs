@@ -79,7 +79,7 @@ mod tests {
         let mut p = sim::registry::planner("dnmpc", &s, &toml::Table::new()).unwrap();
         let run = sim::runner::run(&s, p.as_mut(), "dnmpc", &Default::default(), &mut sim::runner::Quiet).unwrap();
         let dir = tempfile::tempdir().unwrap();
-        let id = RunIdentity { run: 0, sweep: None, peak_rss_bytes: None };
+        let id = RunIdentity { run: 0, sweep: None, peak_rss_bytes: None, timing: None };
         let files = write(dir.path(), std::slice::from_ref(&s), std::slice::from_ref(&id), std::slice::from_ref(&run)).unwrap();
         assert_eq!(files.len(), 3 * 2 * 2 + 1);
         let read = |f: &str| std::fs::read_to_string(dir.path().join(f)).unwrap();

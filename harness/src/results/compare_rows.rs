@@ -16,7 +16,8 @@ use std::path::Path;
 pub const TABLES: &[&str] = &["summary.parquet", "steps.parquet"];
 
 /// Columns measured on the machine rather than computed by the simulation: wall times of
-/// planning and solving (per step, and their summaries) and the process's peak memory.
+/// planning and solving, wall and CPU (per step, and their summaries) and the process's peak
+/// memory.
 /// Every other column must be identical.
 pub const TIMING_COLUMNS: &[&str] = &[
     // summary.parquet
@@ -32,10 +33,20 @@ pub const TIMING_COLUMNS: &[&str] = &[
     S::COMPUTE_PER_REPLAN_P99_S.name,
     S::COMPUTE_PER_REPLAN_MAX_S.name,
     S::COMPUTE_DUTY.name,
+    S::COMPUTE_PER_REPLAN_CPU_MEAN_S.name,
+    S::COMPUTE_PER_REPLAN_CPU_MEDIAN_S.name,
+    S::COMPUTE_CPU_DUTY.name,
+    S::AVG_SOLVER_CPU_TIME_S.name,
+    S::COMPUTE_PER_REPLAN_MEAN_LO_S.name,
+    S::COMPUTE_PER_REPLAN_MEAN_HI_S.name,
+    S::COMPUTE_PER_REPLAN_CPU_MEAN_LO_S.name,
+    S::COMPUTE_PER_REPLAN_CPU_MEAN_HI_S.name,
     S::PEAK_RSS_MIB.name,
     // steps.parquet
     "compute_time_s",
+    "compute_cpu_time_s",
     "solver_time_s",
+    "solver_cpu_time_s",
     "step_wall_time_s",
 ];
 

@@ -15,6 +15,9 @@ pub struct RunIdentity {
     /// The process's peak resident set (VmHWM) read right after the run; a high-water mark
     /// of the whole process, so it covers earlier runs of the same process too.
     pub peak_rss_bytes: Option<u64>,
+    /// Its repeats in an experiment's timing mode (`[timing]`);
+    /// `None`: flown once.
+    pub timing: Option<crate::results::repeats::RepeatTiming>,
 }
 
 impl RunIdentity {

@@ -9,6 +9,7 @@ pub mod manifest;
 pub mod merge;
 pub mod output;
 pub mod paths;
+pub mod repeats;
 pub mod rows;
 pub mod shard;
 pub mod staging;

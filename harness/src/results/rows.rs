@@ -12,6 +12,8 @@ use sim::metrics::Summary;
 pub fn summary_row(id: &RunIdentity, summary: &Summary) -> Row {
     let f = |n: &str, x: f64| (n.to_string(), Cell::F64(x));
     let i = |n: &str, x: usize| (n.to_string(), Cell::I64(x as i64));
+    let none = crate::results::repeats::Spread::NONE;
+    let (wall, cpu) = id.timing.map_or((none, none), |t| (t.per_replan_wall, t.per_replan_cpu));
     let mut row: Row = vec![(S::PLANNER.name.into(), Cell::Str(summary.planner.clone()))];
     row.extend(id.sweep.clone());
     row.push(i(S::RUN.name, id.run));
@@ -40,8 +42,14 @@ pub fn summary_row(id: &RunIdentity, summary: &Summary) -> Row {
         f(S::COMPUTE_PER_REPLAN_P99_S.name, summary.compute_per_replan_p99_s),
         f(S::COMPUTE_PER_REPLAN_MAX_S.name, summary.compute_per_replan_max_s),
         f(S::COMPUTE_DUTY.name, summary.compute_duty),
+        f(S::COMPUTE_PER_REPLAN_CPU_MEAN_S.name, summary.compute_per_replan_cpu_mean_s),
+        f(S::COMPUTE_PER_REPLAN_CPU_MEDIAN_S.name, summary.compute_per_replan_cpu_median_s),
+        f(S::COMPUTE_CPU_DUTY.name, summary.compute_cpu_duty),
+        f(S::ITERATIONS_PER_REPLAN.name, summary.iterations_per_replan),
+        f(S::EVALUATIONS_PER_REPLAN.name, summary.evaluations_per_replan),
         f(S::AVG_SOLVER_TIME_S.name, summary.avg_solver_time_s),
         f(S::MEDIAN_SOLVER_TIME_S.name, summary.median_solver_time_s),
+        f(S::AVG_SOLVER_CPU_TIME_S.name, summary.avg_solver_cpu_time_s),
         f(S::AVG_STEP_WALL_TIME_S.name, summary.avg_step_wall_time_s),
         f(S::P99_STEP_WALL_TIME_S.name, summary.p99_step_wall_time_s),
         f(S::MIN_OBSTACLE_DISTANCE.name, summary.min_obstacle_distance),
@@ -66,6 +74,11 @@ pub fn summary_row(id: &RunIdentity, summary: &Summary) -> Row {
         i(S::SATURATED_INPUTS.name, summary.saturated_inputs),
         f(S::MEAN_ITERATIONS.name, summary.mean_iterations),
         f(S::PEAK_RSS_MIB.name, id.peak_rss_mib()),
+        i(S::TIMING_REPEATS.name, id.timing.map_or(1, |t| t.repeats)),
+        f(S::COMPUTE_PER_REPLAN_MEAN_LO_S.name, wall.lo),
+        f(S::COMPUTE_PER_REPLAN_MEAN_HI_S.name, wall.hi),
+        f(S::COMPUTE_PER_REPLAN_CPU_MEAN_LO_S.name, cpu.lo),
+        f(S::COMPUTE_PER_REPLAN_CPU_MEAN_HI_S.name, cpu.hi),
         (S::PLANT.name.into(), Cell::Str(summary.plant.clone())),
         f(S::TRACKING_ERROR_MEAN_M.name, summary.tracking_error_mean_m),
         f(S::TRACKING_ERROR_MAX_M.name, summary.tracking_error_max_m),

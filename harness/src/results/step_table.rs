@@ -26,7 +26,7 @@ pub struct StepColumns {
     /// The run's identifying cells, the same on each of its rows.
     identity: Row,
     rows: usize,
-    ints: [Vec<i64>; 3],
+    ints: [Vec<i64>; 4],
     floats: Vec<Vec<f64>>,
     flags: [Vec<bool>; 3],
     status: Vec<&'static str>,
@@ -34,7 +34,7 @@ pub struct StepColumns {
 }
 
 /// The float columns of a record, in [`T::ALL`] order with the other columns left out.
-const FLOATS: [Column_; 24] = [
+const FLOATS: [Column_; 26] = [
     T::TIME_S,
     T::P_X,
     T::P_Y,
@@ -48,7 +48,9 @@ const FLOATS: [Column_; 24] = [
     T::PHI_C_RAD,
     T::THETA_C_RAD,
     T::COMPUTE_TIME_S,
+    T::COMPUTE_CPU_TIME_S,
     T::SOLVER_TIME_S,
+    T::SOLVER_CPU_TIME_S,
     T::STEP_WALL_TIME_S,
     T::OBJECTIVE,
     T::TRAJECTORY_COST,
@@ -62,7 +64,7 @@ const FLOATS: [Column_; 24] = [
 ];
 type Column_ = crate::columns::Column;
 
-fn floats_of(r: &StepRecord) -> [f64; 24] {
+fn floats_of(r: &StepRecord) -> [f64; 26] {
     let (p, v, a) = (&r.state.p, &r.state.v, &r.input);
     [
         r.time_s,
@@ -78,7 +80,9 @@ fn floats_of(r: &StepRecord) -> [f64; 24] {
         r.phi_c,
         r.theta_c,
         r.compute_time_s,
+        r.compute_cpu_time_s,
         r.solver_time_s,
+        r.solver_cpu_time_s,
         r.step_wall_time_s,
         r.objective,
         r.trajectory_cost,
@@ -132,6 +136,7 @@ impl StepColumns {
         self.ints[0].push(r.step as i64);
         self.ints[1].push(r.uav as i64 + 1);
         self.ints[2].push(r.iterations as i64);
+        self.ints[3].push(r.evaluations as i64);
         for (col, x) in self.floats.iter_mut().zip(floats_of(r)) {
             col.push(x);
         }
@@ -151,13 +156,14 @@ impl StepColumns {
         let n = self.rows;
         let mut columns: Vec<Column> = self.identity.iter().map(|(name, cell)| constant(name, cell, n)).collect();
         let mut floats = std::mem::take(&mut self.floats).into_iter();
-        let [step, uav, iterations] = std::mem::take(&mut self.ints);
+        let [step, uav, iterations, evaluations] = std::mem::take(&mut self.ints);
         let [saturated, joint, replanned] = std::mem::take(&mut self.flags);
-        let (mut ints, mut flags) = ([Some(step), Some(uav), Some(iterations)], [Some(saturated), Some(joint), Some(replanned)]);
+        let (mut ints, mut flags) =
+            ([Some(step), Some(uav), Some(iterations), Some(evaluations)], [Some(saturated), Some(joint), Some(replanned)]);
         let mut lists: Vec<Option<ListPrimitiveChunkedBuilder<Float64Type>>> =
             std::mem::take(&mut self.lists).into_iter().map(Some).collect();
         let mut status = Some(std::mem::take(&mut self.status));
-        let int_names = [T::STEP.name, T::UAV.name, T::ITERATIONS.name];
+        let int_names = [T::STEP.name, T::UAV.name, T::ITERATIONS.name, T::EVALUATIONS.name];
         let flag_names = [T::INPUT_SATURATED.name, T::JOINT_TIMING.name, T::REPLANNED.name];
         for c in T::ALL {
             let name: PlSmallStr = c.name.into();

@@ -43,7 +43,7 @@ pub fn solve_all(set: &InstanceSet, config: &Config, mut progress: impl FnMut(us
             for _ in 0..config.repeats {
                 let mut backend = v.build(inst.params.dim())?;
                 let sol = solve_instance(inst, &mut ws, backend.as_mut());
-                times.push(sol.solver_time_s);
+                times.push(sol.solver_time.wall_s);
                 first.get_or_insert(sol);
             }
             let sol = first.expect("repeats ≥ 1");

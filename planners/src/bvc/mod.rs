@@ -108,9 +108,10 @@ impl Bvc {
             input: plan.input_at(elapsed),
             prediction,
             iterations: 0,
+            evaluations: 0,
             status: *status,
             objective: *objective,
-            solver_time_s: None,
+            solver_time: None,
             replanned: false,
         })
     }
@@ -154,7 +155,7 @@ impl Bvc {
         };
         let size = crate::luis_qp::qp_size(prm.steps, seps.len(), true, false);
         self.last_size = (self.last_size.0.max(size.0), self.last_size.1.max(size.1));
-        let (result, solver_time_s) = time_solver(|| solve_qp(&data));
+        let (result, solver_time) = time_solver(|| solve_qp(&data));
         let agent = &mut self.agents[i];
         match result {
             Ok(sol) => {
@@ -169,9 +170,10 @@ impl Bvc {
                     input,
                     prediction,
                     iterations: sol.iterations,
+                    evaluations: 0,
                     status,
                     objective: sol.objective,
-                    solver_time_s: Some(solver_time_s),
+                    solver_time: Some(solver_time),
                     replanned: true,
                 }
             }
@@ -179,7 +181,7 @@ impl Bvc {
                 let (input, prediction) = apf::backup(obs, i, &agent.target, &self.env, &self.horizon, &prm.backup);
                 agent.last = None;
                 agent.applied = input;
-                Plan::backup(input, prediction, Some(solver_time_s))
+                Plan::backup(input, prediction, Some(solver_time))
             }
         }
     }

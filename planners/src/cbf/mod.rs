@@ -140,7 +140,7 @@ impl Cbf {
         let u_nom = apf::attraction(&st, &self.targets[i], &self.nominal);
         let rows = self.certificates(obs, i);
         let (lo, hi) = input_box(&st.v, &self.env.bounds, dt);
-        let (filtered, solver_time_s) = time_solver(|| filter(&u_nom, &rows, &lo, &hi, self.params.slack_weight));
+        let (filtered, solver_time) = time_solver(|| filter(&u_nom, &rows, &lo, &hi, self.params.slack_weight));
         let (input, iterations, status) = match filtered {
             Filtered::Safe { u, iterations, full_accuracy } => {
                 (u, iterations, if full_accuracy { SolveStatus::Converged } else { SolveStatus::Stalled })
@@ -168,9 +168,10 @@ impl Cbf {
                 input,
                 prediction,
                 iterations,
+                evaluations: 0,
                 status,
                 objective: (input - u_nom).norm_squared(),
-                solver_time_s: Some(solver_time_s),
+                solver_time: Some(solver_time),
                 replanned: true,
             },
             rows.len(),

@@ -28,8 +28,8 @@ use crate::nlp::NlpParams;
 use crate::obstacle::ObstacleSnapshot;
 use crate::planner::{BuildContext, Complexity, Observation, Plan, Planner, PlannerKind, SolveStatus, UavPlan, UavState};
 use crate::scenario::{FormationOffsets, Scenario};
-use crate::solver::{Backend, Outcome};
-use crate::timing::{time_joint, time_solver};
+use crate::solver::{Backend, Outcome, Report};
+use crate::timing::{time_joint, time_solver, Elapsed};
 
 /// The registry's handle on the planner.
 pub struct CnmpcKind;
@@ -71,17 +71,18 @@ impl Cnmpc {
     }
 
     /// The APF backup plans for every UAV (Remark 4).
-    fn backup(&self, obs: &Observation<'_>, solver_time_s: f64, iterations: u32, objective: f64) -> Vec<Plan> {
+    fn backup(&self, obs: &Observation<'_>, solver_time: Elapsed, report: &Report) -> Vec<Plan> {
         (0..obs.states.len())
             .map(|i| {
                 let (input, prediction) = apf::backup(obs, i, &self.jp.targets[i], &self.env, &self.jp.params.horizon, &self.params.backup);
                 Plan {
                     input,
                     prediction,
-                    iterations,
+                    iterations: report.iterations,
+                    evaluations: report.evaluations,
                     status: SolveStatus::Failed,
-                    objective,
-                    solver_time_s: Some(solver_time_s),
+                    objective: report.objective,
+                    solver_time: Some(solver_time),
                     replanned: true,
                 }
             })
@@ -104,11 +105,11 @@ impl Cnmpc {
             Some(prev) => shifted(&self.jp, prev, delta),
             None => cold_start(&self.jp),
         };
-        let (report, solver_time_s) = time_solver(|| self.backend.solve(&mut JointNlp { jp: &self.jp, ws: &mut self.ws }, &mut x));
+        let (report, solver_time) = time_solver(|| self.backend.solve(&mut JointNlp { jp: &self.jp, ws: &mut self.ws }, &mut x));
         let finite = x.iter().all(|v| v.is_finite()) && report.objective.is_finite();
         if matches!(report.outcome, Outcome::NonFinite | Outcome::Failed) || !finite {
             self.last = None;
-            return self.backup(obs, solver_time_s, report.iterations, report.objective);
+            return self.backup(obs, solver_time, &report);
         }
         let preds = predictions(&self.jp, &x);
         let status = match report.outcome {
@@ -125,9 +126,10 @@ impl Cnmpc {
                 input: prediction.a[0],
                 prediction,
                 iterations: report.iterations,
+                evaluations: report.evaluations,
                 status,
                 objective: report.objective,
-                solver_time_s: Some(solver_time_s),
+                solver_time: Some(solver_time),
                 replanned: true,
             })
             .collect()

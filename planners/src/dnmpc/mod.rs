@@ -247,9 +247,10 @@ impl StepContext<'_> {
                 input,
                 prediction,
                 iterations: sol.report.iterations,
+                evaluations: sol.report.evaluations,
                 status: SolveStatus::Failed,
                 objective: sol.objective,
-                solver_time_s: Some(sol.solver_time_s),
+                solver_time: Some(sol.solver_time),
                 replanned: true,
             };
         }
@@ -264,9 +265,10 @@ impl StepContext<'_> {
             input: sol.prediction.a[0],
             prediction: sol.prediction,
             iterations: sol.report.iterations,
+            evaluations: sol.report.evaluations,
             status,
             objective: sol.objective,
-            solver_time_s: Some(sol.solver_time_s),
+            solver_time: Some(sol.solver_time),
             replanned: true,
         }
     }

@@ -39,12 +39,11 @@ use crate::geometry::Vec3;
 use crate::obstacle::ObstacleSnapshot;
 use crate::planner::{BuildContext, Complexity, Observation, Plan, Planner, PlannerKind, SolveStatus, UavPlan, UavState};
 use crate::scenario::Scenario;
-use crate::timing::{time_solver, time_uav};
+use crate::timing::{time_solver, time_uav, Elapsed};
 use clearance::{Clearance, Mover};
 use heuristic::{holonomic, Circle, Grid};
 use primitives::{primitive_set, Arc, Penalties, Pose};
 use search::{search, Problem, SearchConfig};
-use std::time::Duration;
 use timing::{SpeedProfile, TimedPath};
 use tracker::Tracker;
 
@@ -144,7 +143,6 @@ impl HybridAstar {
             goal_radius: params.goal_radius_m,
             heuristic_weight: params.heuristic_weight,
             max_expansions: params.max_expansions,
-            max_time: Duration::from_secs_f64(params.max_time_s),
         };
         let points = s.uavs.iter().flat_map(|u| [[u.position.x, u.position.y], [u.target_position.x, u.target_position.y]]);
         let grid = covering_grid(points, &s.obstacles.iter().map(|o| (o.center, o.radius)).collect::<Vec<_>>(), &params)?;
@@ -239,7 +237,7 @@ impl HybridAstar {
         let path = TimedPath::hold(Pose::new(state.p.x, state.p.y, 0.0));
         let prediction = self.tracker.predict(state.p, state.v, &path, 0.0, state.p.z, self.stages, self.h);
         let input = prediction.a.first().copied().unwrap_or_else(Vec3::zeros);
-        Plan { input, prediction, iterations: 0, status: SolveStatus::Failed, objective: f64::NAN, solver_time_s: None, replanned: false }
+        Plan { replanned: false, ..Plan::backup(input, prediction, None) }
     }
 }
 
@@ -271,7 +269,7 @@ impl HybridAstar {
     /// when one is due, then the tracker on the current path.
     fn plan_uav(&self, obs: &Observation<'_>, state: UavState, agent: &mut Agent, higher: &[Agent]) -> Plan {
         let mut status = SolveStatus::Converged;
-        let (mut iterations, mut objective, mut search_time_s) = (0u32, f64::NAN, 0.0);
+        let (mut iterations, mut objective, mut search_time) = (0u32, f64::NAN, Elapsed::ZERO);
         let replanned = agent.reference.is_none() || agent.since_replan >= self.params.replan_every;
         if replanned {
             agent.since_replan = 0;
@@ -285,7 +283,7 @@ impl HybridAstar {
                 Vec::new()
             };
             let (result, t) = time_solver(|| self.replan(agent, &state, obs.obstacles, &movers));
-            search_time_s = t;
+            search_time = t;
             match result {
                 Ok(r) => {
                     iterations = u32::try_from(r.expansions).unwrap_or(u32::MAX);
@@ -306,7 +304,7 @@ impl HybridAstar {
         let t = obs.time_s - r.t0;
         let prediction = self.tracker.predict(state.p, state.v, &r.path, t, agent.target.z, self.stages, self.h);
         let input = self.tracker.command(&state.p, &state.v, &r.path, t, agent.target.z);
-        Plan { input, prediction, iterations, status, objective, solver_time_s: Some(search_time_s), replanned }
+        Plan { input, prediction, iterations, evaluations: 0, status, objective, solver_time: Some(search_time), replanned }
     }
 }
 

@@ -77,10 +77,9 @@ pub struct HybridAstarParams {
     pub rest_speed_m_s: f64,
 
     // --- limits ---
-    /// Expansion limit of one search (20000).
+    /// Expansion limit of one search (20000): the search's only budget, a work count, so that
+    /// its plans are the same on any machine under any load.
     pub max_expansions: usize,
-    /// Wall-clock limit of one search (s) (0.25).
-    pub max_time_s: f64,
 
     // --- swarm ---
     /// UAV k avoids the timed paths of UAVs < k as discs of radius ξ_pr + `priority_margin_m`.
@@ -132,7 +131,6 @@ impl Default for HybridAstarParams {
             final_approach_m: 0.2,
             rest_speed_m_s: 0.02,
             max_expansions: 20_000,
-            max_time_s: 0.25,
             prioritized: true,
             priority_margin_m: 0.1,
             replan_every: 1,
@@ -156,7 +154,6 @@ impl PlannerParams for HybridAstarParams {
             ("heuristic_weight", self.heuristic_weight),
             ("shot_max_detour", self.shot_max_detour),
             ("collision_step_m", self.collision_step_m),
-            ("max_time_s", self.max_time_s),
         ];
         for (name, v) in positive {
             if !(v.is_finite() && v > 0.0) {

@@ -22,7 +22,6 @@ use super::timing::SpeedProfile;
 use ordered_float::OrderedFloat;
 use pathfinding::prelude::astar;
 use std::f64::consts::TAU;
-use std::time::{Duration, Instant};
 
 /// The search's settings, derived from the planner parameters and the scenario.
 #[derive(Debug, Clone)]
@@ -48,8 +47,9 @@ pub struct SearchConfig {
     pub goal_radius: f64,
     /// Weight of the heuristic (1 = A*, > 1 = faster, weighted A*).
     pub heuristic_weight: f64,
+    /// The search's budget: node expansions, a work count, so that a plan never depends on the
+    /// machine's speed or load.
     pub max_expansions: usize,
-    pub max_time: Duration,
 }
 
 /// One search.
@@ -79,7 +79,7 @@ pub enum Failure {
     Unreachable,
     /// Every reachable state was expanded without reaching the goal.
     Exhausted { expansions: usize },
-    /// The expansion or wall-clock limit was hit.
+    /// The expansion limit was hit.
     Limit { expansions: usize },
 }
 
@@ -111,7 +111,6 @@ fn key_of(grid: &Grid, bins: usize, p: &Pose) -> Option<Key> {
 
 /// Searches a path from `pb.start` to `pb.goal`.
 pub fn search(pb: &Problem<'_>, cfg: &SearchConfig) -> Result<Found, Failure> {
-    let clock = Instant::now();
     let h_of = |k: &Key| -> f64 {
         match *k {
             Key::Goal => 0.0,
@@ -167,7 +166,7 @@ pub fn search(pb: &Problem<'_>, cfg: &SearchConfig) -> Result<Found, Failure> {
             if stopped || *key == Key::Goal {
                 return out;
             }
-            if expansions >= cfg.max_expansions || clock.elapsed() > cfg.max_time {
+            if expansions >= cfg.max_expansions {
                 stopped = true;
                 return out;
             }

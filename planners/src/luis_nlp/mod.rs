@@ -168,7 +168,7 @@ impl LuisNlp {
             _ => None,
         };
         let opts = Options { tol: self.params.tol, max_iter: self.params.max_iter, hessian: HessianMode::Exact, extra: Vec::new() };
-        let (sol, solver_time_s) = time_solver(|| ipopt::solve(&mut nlp, &mut x, warm.as_ref(), &opts));
+        let (sol, solver_time) = time_solver(|| ipopt::solve(&mut nlp, &mut x, warm.as_ref(), &opts));
         let ok = sol.status.is_success() && sol.objective.is_finite() && x.iter().all(|v| v.is_finite());
         let b = self.scenario.bounds;
         if !ok {
@@ -181,9 +181,10 @@ impl LuisNlp {
                 input,
                 prediction,
                 iterations: sol.iterations,
+                evaluations: sol.evaluations,
                 status: SolveStatus::Failed,
                 objective: f64::NAN,
-                solver_time_s: Some(solver_time_s),
+                solver_time: Some(solver_time),
                 replanned: true,
             };
         }
@@ -202,9 +203,10 @@ impl LuisNlp {
             input: prediction.a[0],
             prediction,
             iterations: sol.iterations,
+            evaluations: sol.evaluations,
             status,
             objective,
-            solver_time_s: Some(solver_time_s),
+            solver_time: Some(solver_time),
             replanned: true,
         }
     }

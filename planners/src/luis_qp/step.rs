@@ -44,7 +44,7 @@ fn backup(lq: &mut LuisQp, obs: &Observation<'_>, i: usize, status: SolveStatus)
     let (input, prediction) = apf::backup(obs, i, &target, &lq.env, &lq.horizon, &lq.params.backup);
     lq.agents[i].last = None;
     lq.agents[i].applied = input;
-    Plan { input, prediction, iterations: 0, status, objective: f64::NAN, solver_time_s: None, replanned: true }
+    Plan { input, prediction, iterations: 0, evaluations: 0, status, objective: f64::NAN, solver_time: None, replanned: true }
 }
 
 pub(super) fn plan(lq: &mut LuisQp, obs: &Observation<'_>, i: usize) -> Plan {
@@ -61,8 +61,16 @@ pub(super) fn plan(lq: &mut LuisQp, obs: &Observation<'_>, i: usize) -> Plan {
     {
         let input = m.plan.input_at(elapsed);
         let prediction = m.plan.resample(elapsed, st.p, st.v, stages, h_s);
-        let plan =
-            Plan { input, prediction, iterations: 0, status: m.status, objective: m.objective, solver_time_s: None, replanned: false };
+        let plan = Plan {
+            input,
+            prediction,
+            iterations: 0,
+            evaluations: 0,
+            status: m.status,
+            objective: m.objective,
+            solver_time: None,
+            replanned: false,
+        };
         lq.agents[i].applied = input;
         return plan;
     }
@@ -123,7 +131,7 @@ pub(super) fn plan(lq: &mut LuisQp, obs: &Observation<'_>, i: usize) -> Plan {
     };
     let size = qp::size(k, seps.len(), prm.velocity_box, lq.workspace.is_some());
     lq.last_size = (lq.last_size.0.max(size.0), lq.last_size.1.max(size.1));
-    let ((result, _solves), solver_time_s) = time_solver(|| solve_with_retries(&data, prm.max_solves));
+    let ((result, _solves), solver_time) = time_solver(|| solve_with_retries(&data, prm.max_solves));
     let Ok(sol) = result else {
         return backup(lq, obs, i, SolveStatus::Failed);
     };
@@ -143,9 +151,10 @@ pub(super) fn plan(lq: &mut LuisQp, obs: &Observation<'_>, i: usize) -> Plan {
         input,
         prediction,
         iterations: sol.iterations,
+        evaluations: 0,
         status,
         objective: sol.objective,
-        solver_time_s: Some(solver_time_s),
+        solver_time: Some(solver_time),
         replanned: true,
     }
 }

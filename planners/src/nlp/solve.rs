@@ -10,7 +10,7 @@ use super::objective::{evaluate, predict, Workspace};
 use crate::cost::stage::{horizon_parts, CostParts};
 use crate::cost::Need;
 use crate::solver::{Backend, BoxProblem, Outcome, Report};
-use crate::timing::time_solver;
+use crate::timing::{time_solver, Elapsed};
 use crate::trajectory::Trajectory;
 use nalgebra::DMatrix;
 
@@ -58,9 +58,9 @@ pub struct Solution {
     pub cost: f64,
     pub report: Report,
     pub prediction: Trajectory,
-    /// Seconds of `backend.solve` alone ([`crate::timing::time_solver`]); 0 when the solution
+    /// Time of `backend.solve` alone ([`crate::timing::time_solver`]); zero when the solution
     /// was not made by [`solve_instance`].
-    pub solver_time_s: f64,
+    pub solver_time: Elapsed,
 }
 
 /// The default starting point: hover (σ = 0 clamped into the box), ω at its upper bound.
@@ -81,8 +81,8 @@ pub fn cold_start(inst: &Instance) -> Vec<f64> {
 /// instance's sizes; it is reused across calls.
 pub fn solve_instance(inst: &Instance, ws: &mut Workspace, backend: &mut dyn Backend) -> Solution {
     let mut x = inst.warm_start.clone().unwrap_or_else(|| cold_start(inst));
-    let (report, solver_time_s) = time_solver(|| backend.solve(&mut UavNlp { inst, ws }, &mut x));
-    Solution { solver_time_s, ..finish(inst, x, report, ws) }
+    let (report, solver_time) = time_solver(|| backend.solve(&mut UavNlp { inst, ws }, &mut x));
+    Solution { solver_time, ..finish(inst, x, report, ws) }
 }
 
 /// Builds a [`Solution`] at x: objective, unpenalized cost and its parts, prediction.
@@ -92,7 +92,7 @@ pub fn finish(inst: &Instance, x: Vec<f64>, report: Report, ws: &mut Workspace) 
     let parts = trajectory_parts(inst, &prediction);
     let cost = parts.weighted(&inst.params.weights);
     let report = Report { objective, ..report };
-    Solution { x, objective, parts, cost, report, prediction, solver_time_s: 0.0 }
+    Solution { x, objective, parts, cost, report, prediction, solver_time: Elapsed::ZERO }
 }
 
 /// h·Σ_q of the unweighted stage-cost parts along `traj` against the instance's neighbours.

@@ -123,12 +123,14 @@ impl Planner for Template {
                         prediction: predict(&state, &target, &self.env, &self.horizon, &self.params),
                         // Solver iterations of this step (0: no solver).
                         iterations: 0,
+                        // Objective and gradient evaluations of an NLP solve (0: none).
+                        evaluations: 0,
                         // How the solve ended; `Failed` / `NoPath` count as solver failures.
                         status: SolveStatus::Converged,
                         // The solver's objective value, NaN without one.
                         objective: f64::NAN,
-                        // The numerical solve alone, where there is one (`solver_time_s`).
-                        solver_time_s: None,
+                        // The numerical solve alone, where there is one (`solver_time`).
+                        solver_time: None,
                         replanned: true,
                     }
                 })

@@ -189,6 +189,9 @@ pub struct UavReply {
     pub status: SolveStatus,
     #[serde(default)]
     pub iterations: u32,
+    /// Objective and gradient evaluations of the UAV's solve, if it counts them.
+    #[serde(default)]
+    pub evaluations: u32,
     /// The planner's own time for this UAV, s.
     #[serde(default)]
     pub solve_time_s: Option<f64>,

@@ -8,6 +8,7 @@
 //! and its timeouts), [`error`] (what went wrong, said with planner, step and cause) and
 //! [`planner`] (the registry's `external` kind).
 
+pub mod cpu;
 pub mod error;
 pub mod messages;
 pub mod planner;

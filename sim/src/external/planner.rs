@@ -4,7 +4,9 @@
 //! that names one runs that program with the user's rights — and exchanges `hello`. Each
 //! `plan` is one `step` → `plan` round trip, timed by the harness as one joint
 //! compute time ([`planners::timing::time_joint`]); the program's own reported solve times
-//! go to `solver_time_s`, so the difference is the protocol's overhead.
+//! go to `solver_time_s`, so the difference is the protocol's overhead. The step's CPU time is
+//! the harness thread's over the round trip plus the program's over the same span
+//! ([`super::cpu::process_cpu_s`]).
 
 use super::error::{ExternalError, Fault, Phase};
 use super::messages::{ByeReason, Hello, ScenarioConstants, Software, PROTOCOL_VERSION};
@@ -13,6 +15,7 @@ use super::session::{Session, Timeouts};
 use super::validate::{CheckedPlan, MAX_TIMEOUT_S};
 use planners::planner::{BuildContext, Complexity, Observation, Plan, Planner, PlannerKind, PlannerParams, UavPlan};
 use planners::scenario::validate::{at_most, positive};
+use planners::timing::Elapsed;
 use planners::{FieldError, Scenario};
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
@@ -217,7 +220,9 @@ impl From<CheckedPlan> for Plan {
             iterations: c.iterations,
             status: c.status,
             objective: c.objective,
-            solver_time_s: c.own_time_s,
+            // The program's own report is a wall time; its CPU time is not reported per UAV.
+            solver_time: c.own_time_s.map(|wall_s| Elapsed { wall_s, cpu_s: f64::NAN }),
+            evaluations: c.evaluations,
             replanned: c.replanned,
         }
     }
@@ -234,6 +239,9 @@ impl Planner for External {
             }
         };
         let mut failure = None;
+        let pid = session.process_id();
+        let program_cpu = || pid.map_or(f64::NAN, super::cpu::process_cpu_s);
+        let program_before = program_cpu();
         let plans = planners::timing::time_joint(|| match session.step(obs) {
             Ok(step) => step.plans.into_iter().map(Plan::from).collect(),
             Err(e) => {
@@ -241,6 +249,12 @@ impl Planner for External {
                 Vec::new()
             }
         });
+        let program_s = program_cpu() - program_before;
+        let plans = plans.into_iter().map(|p| {
+            let cpu = p.compute_cpu_s() + program_s;
+            p.with_cpu_s(cpu)
+        });
+        let plans: Vec<UavPlan> = plans.collect();
         if failure.is_some() {
             self.state = State::Failed;
             self.failure = failure;

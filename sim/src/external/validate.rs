@@ -15,6 +15,7 @@ pub struct CheckedPlan {
     pub prediction: Trajectory,
     pub status: SolveStatus,
     pub iterations: u32,
+    pub evaluations: u32,
     /// NaN when the planner reports none.
     pub objective: f64,
     /// The planner's own time for this UAV, or else for the whole step.
@@ -91,6 +92,7 @@ fn check_uav(u: UavReply, state: &UavState, grid: Grid, step_time: Option<f64>, 
         prediction,
         status: u.status,
         iterations: u.iterations,
+        evaluations: u.evaluations,
         objective,
         own_time_s: own.or(step_time),
         replanned: u.replanned,

@@ -62,20 +62,6 @@ fn a_run_that_keeps_one_uav_summarizes_the_same_flight() {
     let (thin, _, kept) = both("dnmpc", &s, Keep::Uavs(vec![1]));
     assert_eq!(kept, thin.steps, "one UAV's records per step");
     // The same flight (the planner is deterministic); only the timing columns may differ.
-    let strip = |x: &Summary| Summary {
-        avg_step_time_s: 0.0,
-        median_step_time_s: 0.0,
-        max_step_time_s: 0.0,
-        p99_step_time_s: 0.0,
-        compute_per_replan_mean_s: 0.0,
-        compute_per_replan_p99_s: 0.0,
-        compute_per_replan_max_s: 0.0,
-        compute_duty: 0.0,
-        avg_solver_time_s: 0.0,
-        median_solver_time_s: 0.0,
-        avg_step_wall_time_s: 0.0,
-        p99_step_wall_time_s: 0.0,
-        ..x.clone()
-    };
+    let strip = Summary::without_times;
     assert!(same(&strip(&all), &strip(&thin)), "\n{all:?}\n{thin:?}");
 }

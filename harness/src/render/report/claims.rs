@@ -5,6 +5,7 @@
 //! (`safety_tolerance_m`), so a claim and the run's outcome cannot use different lines.
 
 use super::data::{fmt_num, list, mm, non_decreasing, non_increasing, yes, SummaryTable, NO_DATA};
+use super::timing_claims::{at_least, at_most, basis, cost_clock, margin, wall_clock, Interval, Reading, NOT_RESOLVED};
 use crate::columns::summary as S;
 use crate::results::stats::paired::Better;
 
@@ -150,6 +151,19 @@ pub fn known(values: &[f64], c: Claim) -> Claim {
     }
 }
 
+/// A claim with a three-way verdict: "yes" and "no" are checkable as usual; "not resolved"
+/// carries no verdict (a family counts it as neither).
+pub fn timing_claim(reading: Reading, values: &[f64], text: impl FnOnce(&str) -> String) -> Claim {
+    if values.iter().any(|v| !v.is_finite()) {
+        return known(values, holds(false, text));
+    }
+    match reading {
+        Reading::Holds => holds(true, text),
+        Reading::Fails => holds(false, text),
+        Reading::NotResolved => note(text(NOT_RESOLVED)),
+    }
+}
+
 /// A sentence that reports numbers without a verdict.
 pub fn note(text: String) -> Claim {
     Claim { text, holds: None, measure: None }
@@ -264,10 +278,11 @@ fn paper_3uav(t: &SummaryTable) -> Verdict {
         ("RMS formation error", fmt_num(g(S::RMS_FORMATION_ERROR.name)), "0.2292".into()),
         ("control effort", fmt_num(g(S::CONTROL_EFFORT.name)), "1.27".into()),
         (
-            "per-UAV compute per replan, mean (s)",
-            fmt_num(g(S::COMPUTE_PER_REPLAN_MEAN_S.name)),
+            "per-UAV CPU time per replan, mean (s)",
+            Interval::at(t, 0, cost_clock(t)).text(),
             "0.0441 (MATLAB, per step; DNMPC replans every step)".into(),
         ),
+        ("per-UAV wall time per replan, mean (s)", Interval::at(t, 0, wall_clock()).text(), "–".into()),
     ]);
     Verdict {
         paper: "Figs. 3–7: the swarm avoids all obstacles, keeps ξ_pr, reaches the targets in formation; min obstacle 0.5, min inter-UAV 0.51, RMS formation error 0.2292, control effort 1.27, average trajectory cost 1.5411.".into(),
@@ -293,7 +308,14 @@ fn sweep_m(t: &SummaryTable) -> Verdict {
     let m = t.f64s("segments");
     let avg = t.f64s(S::AVG_TRAJECTORY_COST.name);
     let acc = t.f64s(S::ACCUMULATED_TRAJECTORY_COST.name);
-    let time = t.f64s(S::COMPUTE_PER_REPLAN_MEAN_S.name);
+    let clock = cost_clock(t);
+    let time = Interval::column(t, clock);
+    let points: Vec<f64> = time.iter().map(|i| i.point).collect();
+    // "Increases": each M's time at least 95 % of the previous M's, read on the intervals.
+    let rising = Reading::all(time.windows(2).map(|w| at_least(w[1].over(w[0]), 0.95)));
+    let wall: Vec<f64> = t.f64s(wall_clock().column);
+    let iterations = t.f64s(S::ITERATIONS_PER_REPLAN.name);
+    let evaluations = t.f64s(S::EVALUATIONS_PER_REPLAN.name);
     // Saturation: the improvement from M = 4 on is under a third of the improvement before it.
     let (saturates, improvement_after) = if acc.len() >= 4 {
         let k = m.iter().position(|x| *x >= 4.0).unwrap_or(2);
@@ -307,8 +329,22 @@ fn sweep_m(t: &SummaryTable) -> Verdict {
         paper: "Fig. 8: increasing M reduces the average trajectory cost, with the improvement saturating; the average computation time increases with M.".into(),
         comparison: String::new(),
         claims: vec![
-            known(&time, holds(non_decreasing(&time, 0.05), |y| format!("Average computation time per replan increases with M: {} (M = {} → {} s).", y, list(&m), list(&time))))
-                .measured("compute per replan at the last M ÷ at the first", last_over_first(&time)),
+            timing_claim(rising, &points, |y| format!(
+                "Average computation time per replan increases with M (each M's at least 95 % of the previous M's): {} ({}; M = {} → {} s; wall clock, the same medians: {} s).",
+                y,
+                basis(t, clock),
+                list(&m),
+                time.iter().map(Interval::text).collect::<Vec<_>>().join(", "),
+                list(&wall)
+            ))
+            .measured("compute per replan at the last M ÷ at the first", last_over_first(&points)),
+            known(&evaluations, holds(non_decreasing(&evaluations, 0.0), |y| format!(
+                "… and on work (ours: evaluations per replan, which no load changes, never fall as M grows): {} (evaluations {}; iterations {}; the unknowns per solve, 3M + 1, grow with M).",
+                y,
+                list(&evaluations),
+                list(&iterations)
+            )))
+            .measured("evaluations per replan at the last M ÷ at the first", last_over_first(&evaluations)),
             holds(non_increasing(&acc, 0.01), |y| format!("Accumulated trajectory cost Σ_k J·Δ falls with M: {} ({}).", y, list(&acc)))
                 .measured("accumulated cost at the last M ÷ at the first", last_over_first(&acc)),
             holds(saturates, |y| format!("… and saturates after M ≈ 4: {}.", y)).measured("improvement after M = 4 ÷ before", improvement_after),
@@ -406,20 +442,35 @@ fn comm_delay(t: &SummaryTable) -> Verdict {
 }
 
 fn five_uav_line(t: &SummaryTable, three: Option<&SummaryTable>) -> Verdict {
-    let five = first(t, S::COMPUTE_PER_REPLAN_MEAN_S.name);
-    let three_t = three.map(|s| first(s, S::COMPUTE_PER_REPLAN_MEAN_S.name)).unwrap_or(f64::NAN);
+    // Both flights on one clock: CPU only if both summaries have it.
+    let clock = match three {
+        Some(s) if cost_clock(s) == cost_clock(t) => cost_clock(t),
+        _ => wall_clock(),
+    };
+    let five_i = Interval::at(t, 0, clock);
+    let three_i = three.map_or(Interval::point(f64::NAN), |s| Interval::at(s, 0, clock));
+    let (five, three_t) = (five_i.point, three_i.point);
+    let ratio = five_i.over(three_i);
     Verdict {
         paper: "Fig. 15: five UAVs reach a line formation; the average single-step time per UAV is 0.0385 s, not above the three-UAV case (0.0441 s).".into(),
         comparison: row_table(&[
-            ("per-UAV compute per replan, 5 UAVs (s)", fmt_num(five), "0.0385 (per step)".into()),
-            ("per-UAV compute per replan, 3 UAVs (s)", fmt_num(three_t), "0.0441 (per step)".into()),
+            (&format!("per-UAV {} time per replan, 5 UAVs (s)", clock.name), five_i.text(), "0.0385 (per step)".into()),
+            (&format!("per-UAV {} time per replan, 3 UAVs (s)", clock.name), three_i.text(), "0.0441 (per step)".into()),
         ]),
         claims: vec![
             holds(all_reached(t), |y| format!("All five UAVs reach the line formation: {} (t = {} s, min separation {} m).", y, fmt_num(first(t, S::T_FINAL_S.name)), fmt_num(first(t, S::MIN_INTER_UAV_DISTANCE.name)))),
-            holds(five / three_t <= 2.0, |y| format!(
-                "Per-UAV compute per replan for five UAVs within 2× of three UAVs: {} (ratio {}; the paper's is 0.87).",
+            timing_claim(at_most(ratio, 1.0), &[five, three_t], |y| format!(
+                "Per-UAV compute per replan for five UAVs not above three UAVs' (the paper's words): {} (ratio {}, {}; {}; the paper's is 0.87; the two flights are two experiments, flown apart).",
                 y,
-                fmt_num(five / three_t)
+                ratio.text(),
+                margin(ratio, 1.0),
+                basis(t, clock)
+            ))
+            .measured("five ÷ three UAVs' compute per replan", five / three_t),
+            timing_claim(at_most(ratio, 2.0), &[five, three_t], |y| format!(
+                "… within 2× of three UAVs' (ours, a looser reading: per-UAV cost need not grow with the swarm): {} ({}).",
+                y,
+                margin(ratio, 2.0)
             )),
         ],
         ..Verdict::default()
@@ -448,26 +499,46 @@ fn table2(t: &SummaryTable) -> Verdict {
         ("luis_nlp", 1.2198, 0.4470, "(15N + 4N_nbr)^3"),
     ];
     let dn_cost = t.value("dnmpc", S::AVG_TRAJECTORY_COST.name).unwrap_or(f64::NAN);
-    let dn_time = t.value("dnmpc", S::COMPUTE_PER_REPLAN_MEAN_S.name).unwrap_or(f64::NAN);
-    let mut s = String::from("| planner | avg trajectory cost | ratio to DNMPC | paper | compute per replan, mean (s) | ratio to DNMPC | paper (s, per step) | complexity | paper's expression |\n|---|---|---|---|---|---|---|---|---|\n");
+    let clock = cost_clock(t);
+    let dn = Interval::of(t, "dnmpc", clock);
+    let dn_time = dn.point;
+    let mut s = format!(
+        "| planner | avg trajectory cost | ratio to DNMPC | paper | {} time per replan, mean (s) | ratio to DNMPC | wall time per replan, mean (s) | paper (s, per step) | complexity | paper's expression |\n|---|---|---|---|---|---|---|---|---|---|\n",
+        clock.name
+    );
     for label in t.strs(S::PLANNER.name) {
         let cost = t.value(&label, S::AVG_TRAJECTORY_COST.name).unwrap_or(f64::NAN);
-        let time = t.value(&label, S::COMPUTE_PER_REPLAN_MEAN_S.name).unwrap_or(f64::NAN);
+        let time = t.value(&label, clock.column).unwrap_or(f64::NAN);
+        let wall = t.value(&label, wall_clock().column).unwrap_or(f64::NAN);
         let cx = t.value(&label, S::COMPLEXITY.name).unwrap_or(f64::NAN);
         let p = paper.iter().find(|p| p.0 == label);
         s += &format!(
-            "| {label} | {} | {} | {} | {} | {} | {} | {} | {} |\n",
+            "| {label} | {} | {} | {} | {} | {} | {} | {} | {} | {} |\n",
             fmt_num(cost),
             fmt_num(cost / dn_cost),
             p.map(|p| p.1.to_string()).unwrap_or_else(|| "–".into()),
-            fmt_num(time),
+            Interval::of(t, &label, clock).text(),
             fmt_num(time / dn_time),
+            fmt_num(wall),
             p.map(|p| p.2.to_string()).unwrap_or_else(|| "–".into()),
             fmt_num(cx),
             p.map(|p| p.3).unwrap_or("–"),
         );
     }
-    let speedup = |l: &str| t.value(l, S::COMPUTE_PER_REPLAN_MEAN_S.name).unwrap_or(f64::NAN) / dn_time;
+    let speedup_i = |l: &str| Interval::of(t, l, clock).over(dn);
+    let speedup = |l: &str| speedup_i(l).point;
+    let faster = |l: &'static str| {
+        timing_claim(at_least(speedup_i(l), 5.0), &[speedup(l)], |y| {
+            format!(
+                "DNMPC (native) at least 5× faster per replan than {l}: {} ({}×, {}; {}).",
+                y,
+                speedup_i(l).text(),
+                margin(speedup_i(l), 5.0),
+                basis(t, clock)
+            )
+        })
+        .measured(if l == "cnmpc" { "CNMPC ÷ DNMPC compute per replan" } else { "luis_nlp ÷ DNMPC compute per replan" }, speedup(l))
+    };
     let cn_cost = t.value("cnmpc", S::AVG_TRAJECTORY_COST.name).unwrap_or(f64::NAN);
     let luis_cost = t.value("luis_nlp", S::AVG_TRAJECTORY_COST.name).unwrap_or(f64::NAN);
     let (cn_joint, dn_joint) = (
@@ -492,10 +563,8 @@ fn table2(t: &SummaryTable) -> Verdict {
                 fmt_num(dn_joint)
             )))
             .paired("CNMPC ÷ DNMPC joint-plan cost", cn_joint / dn_joint, pair("cnmpc", S::AVG_JOINT_PLAN_COST.name)),
-            known(&[speedup("cnmpc")], holds(speedup("cnmpc") >= 5.0, |y| format!("DNMPC (native) at least 5× faster per replan than CNMPC: {} ({}×).", y, fmt_num(speedup("cnmpc")))))
-                .measured("CNMPC ÷ DNMPC compute per replan", speedup("cnmpc")),
-            known(&[speedup("luis_nlp")], holds(speedup("luis_nlp") >= 5.0, |y| format!("DNMPC (native) at least 5× faster per replan than luis_nlp: {} ({}×).", y, fmt_num(speedup("luis_nlp")))))
-                .measured("luis_nlp ÷ DNMPC compute per replan", speedup("luis_nlp")),
+            faster("cnmpc"),
+            faster("luis_nlp"),
             known(&[luis_cost, cn_cost, dn_cost], holds(luis_cost <= cn_cost.min(dn_cost), |y| format!(
                 "luis_nlp has the lowest cost of the three NMPC methods (paper: 1.2198): {} ({}).",
                 y,
@@ -511,23 +580,27 @@ fn table2(t: &SummaryTable) -> Verdict {
 
 fn hybrid_astar(t: &SummaryTable) -> Verdict {
     let g = |l: &str, c: &str| t.value(l, c).unwrap_or(f64::NAN);
-    let time = S::COMPUTE_PER_REPLAN_MEAN_S.name;
+    let clock = cost_clock(t);
+    let time = clock.column;
+    let ratio = Interval::of(t, "hybrid_astar", clock).over(Interval::of(t, "dnmpc", clock));
     let comparison = format!(
-        "| planner | compute per replan, mean (s) | paper, per step (s) | planar trajectory cost | paper |\n|---|---|---|---|---|\n| hybrid_astar | {} | 0.02077 | {} | 2.7984 |\n| dnmpc | {} | 0.04556 | {} | 1.5385 |\n",
-        fmt_num(g("hybrid_astar", time)),
+        "| planner | {} time per replan, mean (s) | paper, per step (s) | planar trajectory cost | paper |\n|---|---|---|---|---|\n| hybrid_astar | {} | 0.02077 | {} | 2.7984 |\n| dnmpc | {} | 0.04556 | {} | 1.5385 |\n",
+        clock.name,
+        Interval::of(t, "hybrid_astar", clock).text(),
         fmt_num(g("hybrid_astar", S::AVG_PLANAR_TRAJECTORY_COST.name)),
-        fmt_num(g("dnmpc", time)),
+        Interval::of(t, "dnmpc", clock).text(),
         fmt_num(g("dnmpc", S::AVG_PLANAR_TRAJECTORY_COST.name)),
     );
     Verdict {
         paper: "Fig. 12: in the horizontal plane Hybrid A* is faster per step (0.02077 s vs 0.04556 s) but DNMPC's trajectory is cheaper (planar cost 1.5385 vs 2.7984); both are collision-free.".into(),
         comparison,
         claims: vec![
-            holds(g("hybrid_astar", time) < g("dnmpc", time), |y| format!(
-                "Hybrid A* faster per replan than DNMPC: {} ({} s vs {} s).",
+            timing_claim(at_most(ratio, 1.0), &[g("hybrid_astar", time), g("dnmpc", time)], |y| format!(
+                "Hybrid A* faster per replan than DNMPC: {} (ratio {}, {}; {}).",
                 y,
-                fmt_num(g("hybrid_astar", time)),
-                fmt_num(g("dnmpc", time))
+                ratio.text(),
+                margin(ratio, 1.0),
+                basis(t, clock)
             ))
             .measured("Hybrid A* ÷ DNMPC compute per replan", g("hybrid_astar", time) / g("dnmpc", time)),
             holds(g("dnmpc", S::AVG_PLANAR_TRAJECTORY_COST.name) < g("hybrid_astar", S::AVG_PLANAR_TRAJECTORY_COST.name), |y| format!(
@@ -631,6 +704,16 @@ fn external_apf(t: &SummaryTable) -> Verdict {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn an_unresolved_claim_says_so_and_carries_no_verdict() {
+        let c = timing_claim(Reading::NotResolved, &[1.0], |y| format!("Faster: {y}."));
+        assert_eq!((c.text.as_str(), c.holds), ("Faster: not resolved.", None));
+        let c = timing_claim(Reading::Holds, &[1.0], |y| format!("Faster: {y}."));
+        assert_eq!(c.holds, Some(true));
+        let c = timing_claim(Reading::Holds, &[f64::NAN], |y| format!("Faster: {y}."));
+        assert_eq!(c.holds, None);
+    }
 
     fn table(csv: &str) -> SummaryTable {
         let d = tempfile::tempdir().unwrap();

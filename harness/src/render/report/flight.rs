@@ -127,11 +127,12 @@ fn model_mismatch(t: &SummaryTable) -> Verdict {
         col(S::MIN_INTER_UAV_DISTANCE.name),
         col(S::MIN_OBSTACLE_DISTANCE.name),
         col(S::CONTROL_EFFORT.name),
-        col(S::AVG_STEP_TIME_S.name),
+        col(super::timing_claims::cost_clock(t).column),
         col(S::RMS_FORMATION_ERROR.name),
     );
-    let mut table = String::from(
-        "| planner | plant | reached | t_final (s) | tracking error mean / max (mm) | min inter-UAV | min obstacle | RMS formation error | control effort | avg time per UAV (ms) |\n|---|---|---|---|---|---|---|---|---|---|\n",
+    let mut table = format!(
+        "| planner | plant | reached | t_final (s) | tracking error mean / max (mm) | min inter-UAV | min obstacle | RMS formation error | control effort | {} time per replan, mean (ms) |\n|---|---|---|---|---|---|---|---|---|---|\n",
+        super::timing_claims::cost_clock(t).name
     );
     for k in 0..t.height() {
         table += &format!(

@@ -22,6 +22,7 @@ pub mod flight;
 pub mod flight_sensitivity;
 pub mod paper_claims;
 pub mod safety_table;
+pub mod timing_claims;
 pub mod words;
 
 use crate::error::{Error, Result};

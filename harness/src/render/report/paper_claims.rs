@@ -8,6 +8,7 @@
 use super::claims::{FamilyClaim, Verdict};
 use super::data::NO_DATA;
 use super::family::statement;
+use super::timing_claims::NOT_RESOLVED;
 
 /// The single-flight experiments whose claims are the paper's, in the paper's order.
 pub const PAPER: &[&str] = &[
@@ -43,19 +44,21 @@ pub fn with_family_link(base: &str, index: usize, text: &str, family: &[(String,
     format!("{text} Across the family: {}.", across.join("; "))
 }
 
-/// The verdict word of a single-flight claim: "yes", "no" or "no data".
-fn word(holds: Option<bool>) -> &'static str {
+/// The verdict word of a single-flight claim: "yes", "no", "not resolved" (a timing
+/// comparison whose interval straddles its threshold) or "no data".
+fn word(text: &str, holds: Option<bool>) -> &'static str {
     match holds {
         Some(true) => "yes",
         Some(false) => "no",
+        None if text.contains(&format!(": {NOT_RESOLVED}")) => NOT_RESOLVED,
         None => NO_DATA,
     }
 }
 
-/// Whether a claim line is a checkable claim (it has a verdict, or "no data" where one
-/// belongs), not a note of numbers.
+/// Whether a claim line is a checkable claim (it has a verdict, or "no data" or "not
+/// resolved" where one belongs), not a note of numbers.
 fn checkable(text: &str, holds: Option<bool>) -> bool {
-    holds.is_some() || text.contains(&format!(": {NO_DATA}"))
+    holds.is_some() || text.contains(&format!(": {NO_DATA}")) || text.contains(&format!(": {NOT_RESOLVED}"))
 }
 
 /// The "Paper claims" section: one row per checkable claim of the [`PAPER`] experiments.
@@ -87,7 +90,7 @@ pub fn table(sections: &[(&str, Option<&Verdict>)], family: &[(String, FamilyCla
             } else {
                 fam.iter().map(|(e, verdict)| format!("{}: {verdict}", link(e))).collect::<Vec<_>>().join("; ")
             };
-            out += &format!("| {} | {} ({}) | {} |\n", escape(statement(&c.text)), word(c.holds), link(name), escape(&across));
+            out += &format!("| {} | {} ({}) | {} |\n", escape(statement(&c.text)), word(&c.text, c.holds), link(name), escape(&across));
         }
     }
     out + "\n"
