@@ -5,6 +5,19 @@ use crate::planner::PlannerParams;
 use crate::scenario::validate::{non_negative, positive};
 use serde::{Deserialize, Serialize};
 
+/// The velocity space ORCA works in.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Dimension {
+    /// `planar` when every UAV starts and ends at one altitude, else `3d`.
+    Auto,
+    /// RVO2: horizontal ORCA against the neighbours' horizontal projections, altitude by PD.
+    Planar,
+    /// RVO2-3D: ORCA in 3-D velocity space against neighbours as spheres.
+    #[serde(rename = "3d")]
+    ThreeD,
+}
+
 /// ORCA's parameters. Every field has a default; unknown fields are rejected.
 ///
 /// The defaults of the four ORCA parameters are the authors': the `Circle` example of the
@@ -13,7 +26,10 @@ use serde::{Deserialize, Serialize};
 /// maxNeighbors = 10, timeHorizon = 10, timeHorizonObst = 10, radius = 1.5, maxSpeed = 2)`).
 /// Their radius and maximum speed are the example's vehicle; here they are the scenario's: the
 /// agent radius is ξ_pr / 2 (two agents whose discs touch are ξ_pr apart) and the maximum speed
-/// is the smallest horizontal bound of the velocity box. The preferred velocity is the
+/// is the radius of the speed limit, RVO2's disc (RVO2-3D's ball in 3-D): the largest disc
+/// about zero velocity inside the horizontal velocity box, of radius the smallest of the four
+/// horizontal bounds (in 3-D the largest ball inside the whole box, the smallest of all six),
+/// so every velocity ORCA returns is inside the box; the box's corners are not used. The preferred velocity is the
 /// example's: straight at the goal, (p_goal − p)·`pref_gain`, its norm capped (the example caps
 /// it at 1 m/s, here at the maximum speed).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -30,9 +46,9 @@ pub struct OrcaParams {
     /// Added to the agent radius ξ_pr / 2, m (0: the authors' radius is the vehicle's). A
     /// margin absorbs the lag of the acceleration-bounded velocity tracking.
     pub radius_margin_m: f64,
-    /// Distance kept from an obstacle's safety circle, m; `None` = the agent radius (RVO2 keeps
-    /// every agent its radius away from obstacle edges). In a TOML file give a number.
-    pub obstacle_margin_m: Option<f64>,
+    /// Distance the centre keeps beyond an obstacle's radius, m (0: the scenario's radius is
+    /// already the distance the centre must keep from the axis).
+    pub obstacle_margin_m: f64,
     /// Sides of the regular polygon circumscribing each static cylinder's safety circle (16).
     pub polygon_sides: usize,
     /// Gain of the preferred velocity (p_goal − p)·k, 1/s (1: the `Circle` example).
@@ -40,8 +56,12 @@ pub struct OrcaParams {
     /// τ_v of the velocity tracking a = (v_orca − v)/τ_v, s; `None` = the control period Δ
     /// (reach ORCA's velocity in one step if the acceleration box allows).
     pub velocity_time_constant_s: Option<f64>,
-    /// k_z of the altitude PD law a_z = k_z (z_goal − z) + 2√k_z (v_z,goal − v_z), 1/s² (1).
+    /// k_z of the altitude PD law a_z = k_z (z_goal − z) + 2√k_z (v_z,goal − v_z), 1/s² (1);
+    /// planar only (in 3-D ORCA sets the vertical velocity).
     pub k_z: f64,
+    /// `"planar"`, `"3d"` or `"auto"` (the default: planar when all UAVs start and end at one
+    /// altitude, else 3-D).
+    pub dimension: Dimension,
 }
 
 impl Default for OrcaParams {
@@ -52,11 +72,12 @@ impl Default for OrcaParams {
             time_horizon_s: 10.0,
             time_horizon_obst_s: 10.0,
             radius_margin_m: 0.0,
-            obstacle_margin_m: None,
+            obstacle_margin_m: 0.0,
             polygon_sides: 16,
             pref_gain: 1.0,
             velocity_time_constant_s: None,
             k_z: 1.0,
+            dimension: Dimension::Auto,
         }
     }
 }
@@ -67,9 +88,7 @@ impl PlannerParams for OrcaParams {
         positive("time_horizon_s", self.time_horizon_s)?;
         positive("time_horizon_obst_s", self.time_horizon_obst_s)?;
         non_negative("radius_margin_m", self.radius_margin_m)?;
-        if let Some(m) = self.obstacle_margin_m {
-            non_negative("obstacle_margin_m", m)?;
-        }
+        non_negative("obstacle_margin_m", self.obstacle_margin_m)?;
         if self.polygon_sides < 3 {
             return Err(FieldError::new("polygon_sides", format!("expected at least 3 sides, got {}", self.polygon_sides)));
         }

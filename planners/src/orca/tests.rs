@@ -1,4 +1,10 @@
 use super::*;
+use crate::obstacle::ObstacleSnapshot;
+
+/// Horizontal distance from `p` to the obstacle's safety circle (negative inside).
+fn clearance(p: &Vec3, o: &ObstacleSnapshot) -> f64 {
+    crate::geometry::horizontal_distance(p, &o.center) - o.radius
+}
 
 #[test]
 fn the_polygon_circumscribes_the_safety_circle() {
@@ -43,4 +49,41 @@ fn a_uav_at_its_goal_stays_there() {
     let (plan, state) = crate::testing::plan_at_goal(|s| Orca::new(s, OrcaParams::default()).unwrap());
     assert_eq!(plan.input, Vec3::zeros());
     assert!(plan.prediction.p.iter().all(|x| (x - state.p).norm() < 1e-12));
+}
+
+/// One UAV of the paper scenario flying closed loop (the planner's input held for Δ, Euler)
+/// past one cylinder whose axis is 0.4 radius off its path: the smallest horizontal distance of its centre
+/// from the axis.
+fn closest_approach_to_one_cylinder(params: OrcaParams, radius: f64) -> f64 {
+    use crate::planner::{NeighbourInfo, Observation};
+    let mut s = crate::testing::scenario("paper_3uav.toml");
+    s.uavs.truncate(1);
+    s.uavs[0].position = Vec3::new(0.0, -2.0, 1.0);
+    s.uavs[0].target_position = Vec3::new(0.0, 2.0, 1.0);
+    let cylinder = ObstacleSnapshot { center: [0.4 * radius, 0.0], velocity: [0.0, 0.0], radius };
+    let mut p = Orca::new(&s, params).unwrap();
+    let mut st = UavState { p: s.uavs[0].position, v: Vec3::zeros() };
+    let nb: Vec<Vec<NeighbourInfo>> = vec![Vec::new()];
+    let dt = s.horizon.control_period_s;
+    let mut closest = f64::INFINITY;
+    for step in 0..2000 {
+        let states = [st];
+        let obs = Observation { step, time_s: step as f64 * dt, states: &states, obstacles: &[cylinder], neighbours: &nb };
+        let a = p.plan(&obs).remove(0).input;
+        (st.p, st.v) = crate::dynamics::euler_step(&st.p, &st.v, &a, dt);
+        closest = closest.min(clearance(&st.p, &cylinder) + cylinder.radius);
+    }
+    assert!(st.p.y > 1.9, "the UAV got past the cylinder: {:?}", st.p);
+    closest
+}
+
+#[test]
+fn the_centre_keeps_the_obstacle_radius_and_no_more() {
+    // The paper's cylinders (0.5 m, wider than the agent radius 0.175 m: a polygon), and one
+    // narrower than the agent (a disc).
+    for radius in [0.5, 0.1] {
+        let closest = closest_approach_to_one_cylinder(OrcaParams::default(), radius);
+        eprintln!("closest approach to the axis: {closest:.4} m (radius {radius} m)");
+        assert!(closest >= radius - 1e-3 && closest < radius + 0.05, "{closest} for radius {radius}");
+    }
 }

@@ -1,19 +1,18 @@
-//! `orca` (the `dodgy_2d` crate) against the authors' RVO2 library through PyPI's `pyrvo`
-//! (`pip install --no-deps pyrvo`; skipped with a message when it is not importable).
+//! `orca` against the authors' RVO2 library through PyPI's `pyrvo` (`pip install --no-deps
+//! pyrvo`; skipped with a message when it is not importable). The Python interpreter is
+//! `$SWARMBENCH_PYRVO_PYTHON` if set, else `python3` on the PATH.
 //!
-//! Both compute one ORCA step for the same agents: the states of a closed-loop `orca` flight of
-//! an 8-UAV circle swap around a central cylinder, every 10th step, with RVO2's parameters as
-//! the planner's defaults. Agents and obstacles are given to both identically (positions,
-//! velocities, preferred velocities, polygon vertices); only the ORCA computation differs.
-//!
-//! They agree to 1e-5 m/s (single precision, both) where they implement the same rule, and
-//! differ in two places ([`orca_and_rvo2_differ_only_in_the_share_outside_the_velocity_obstacle`]):
-//! the share of the avoidance an agent takes when its relative velocity is outside a
-//! neighbour's velocity obstacle (`dodgy_2d` all of it, RVO2 and the paper half), and the side
-//! chosen on an exactly collinear approach (a tie-break; the symmetric circle swap has many).
-//! On the flight the velocities differ by up to 0.27 m/s with the cylinder and 0.15 m/s
-//! without it; 251 and 220 of 312 agree to 1e-4 m/s. The flight test prints both and checks
-//! that at least two thirds agree.
+//! Both compute one ORCA step for the same agents: the states of closed-loop `orca` flights of
+//! an 8-UAV circle swap (around one central cylinder, and among three), every 10th step, with
+//! RVO2's parameters as the planner's defaults. Agents and obstacles are given to both
+//! identically (positions, velocities, preferred velocities, polygon vertices, including the
+//! vertices RVO2's obstacle tree adds where it splits an edge); only the ORCA computation
+//! differs. RVO2 works in single precision, `orca` in double: every velocity must agree to
+//! 1e-4 m/s, except where rounding decides. Among three cylinders two queries (of 384) are
+//! degenerate: a UAV between two cylinders has three obstacle half-planes whose legs all pass
+//! through zero velocity and whose intersection is that one point, so whether the linear
+//! program finds it feasible is a matter of the last bit (RVO2 and `orca` each keep the other
+//! answer once). That scene allows 1% of its velocities to differ.
 
 use crate::common;
 
@@ -27,42 +26,59 @@ use std::process::{Command, Stdio};
 /// One agent of a query: position, velocity, preferred velocity.
 type Agent = ([f64; 2], [f64; 2], [f64; 2]);
 
-fn pyrvo() -> bool {
-    Command::new("python3").args(["-c", "import pyrvo"]).status().is_ok_and(|s| s.success())
+/// Per query, one 2-D vector per agent (velocities); or per polygon, its vertices.
+type Nested = Vec<Vec<[f64; 2]>>;
+
+/// Agreement required of every velocity, m/s (single precision in RVO2).
+const AGREE: f64 = 1e-4;
+
+fn python() -> String {
+    std::env::var("SWARMBENCH_PYRVO_PYTHON").unwrap_or_else(|_| "python3".into())
 }
 
-/// RVO2's velocities for `queries` (agents as (p, v, pref)).
-fn rvo2(params: &serde_json::Value, obstacles: &[Vec<[f64; 2]>], queries: &[Vec<Agent>]) -> Vec<Vec<[f64; 2]>> {
+fn pyrvo() -> bool {
+    Command::new(python()).args(["-c", "import pyrvo"]).status().is_ok_and(|s| s.success())
+}
+
+/// RVO2's velocities for `queries` (agents as (p, v, pref)), and the obstacles as RVO2 holds
+/// them after processing.
+fn rvo2(params: &serde_json::Value, obstacles: &[Vec<[f64; 2]>], queries: &[Vec<Agent>]) -> (Nested, Nested) {
     let q: Vec<Vec<serde_json::Value>> = queries
         .iter()
         .map(|agents| agents.iter().map(|(p, v, pref)| serde_json::json!({"p": p, "v": v, "pref": pref})).collect())
         .collect();
     let msg = serde_json::json!({"params": params, "obstacles": obstacles, "queries": q});
     let script = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/fixtures/rvo2_velocities.py");
-    let mut child = Command::new("python3").arg(script).stdin(Stdio::piped()).stdout(Stdio::piped()).spawn().unwrap();
+    let mut child = Command::new(python()).arg(script).stdin(Stdio::piped()).stdout(Stdio::piped()).spawn().unwrap();
     child.stdin.take().unwrap().write_all(msg.to_string().as_bytes()).unwrap();
     let out = child.wait_with_output().unwrap();
     assert!(out.status.success());
-    serde_json::from_slice(&out.stdout).unwrap()
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    (serde_json::from_value(v["velocities"].clone()).unwrap(), serde_json::from_value(v["obstacles"].clone()).unwrap())
 }
 
-#[test]
-fn orca_velocities_against_rvo2_on_a_flight() {
-    if !pyrvo() {
-        eprintln!("skipped: pyrvo is not importable (pip install --no-deps pyrvo)");
-        return;
-    }
+fn rvo2_params(radius: f64, max_speed: f64, dt: f64) -> serde_json::Value {
+    let prm = OrcaParams::default();
+    serde_json::json!({
+        "neighbor_dist": prm.neighbour_dist_m, "max_neighbors": prm.max_neighbours, "time_horizon": prm.time_horizon_s,
+        "time_horizon_obst": prm.time_horizon_obst_s, "radius": radius, "max_speed": max_speed, "time_step": dt,
+    })
+}
+
+/// Every 10th step of a closed-loop `orca` circle swap among `cylinders` (centre, radius), as
+/// queries, and the cylinders as the planner's polygons.
+fn flight(cylinders: &[([f64; 2], f64)]) -> (Vec<Vec<Agent>>, Vec<Vec<[f64; 2]>>) {
     let mut s = common::circle_swap(8, 2.0, 30.0);
-    s.obstacles.push(ObstacleSpec { center: [0.0, 0.0], radius: 0.3, motion: None });
+    for &(center, radius) in cylinders {
+        s.obstacles.push(ObstacleSpec { center, radius, motion: None });
+    }
     let prm = OrcaParams::default();
     let mut planner = sim::registry::planner("orca", &s, &toml::Table::new()).unwrap();
     let rec = run(&s, planner.as_mut(), "orca", &RunOptions::default(), &mut Quiet).unwrap();
     let n = s.uavs.len();
-    let radius = s.safety.xi_pr / 2.0;
     let max_speed = 0.4;
-    let dt = s.horizon.control_period_s;
-    let poly = circumscribed_polygon([0.0, 0.0], 0.3, prm.polygon_sides);
-    let queries: Vec<Vec<Agent>> = rec
+    let agent_radius = s.safety.xi_pr / 2.0;
+    let queries = rec
         .records
         .chunks(n)
         .step_by(10)
@@ -77,38 +93,17 @@ fn orca_velocities_against_rvo2_on_a_flight() {
                 .collect()
         })
         .collect();
-    let params = serde_json::json!({
-        "neighbor_dist": prm.neighbour_dist_m, "max_neighbors": prm.max_neighbours, "time_horizon": prm.time_horizon_s,
-        "time_horizon_obst": prm.time_horizon_obst_s, "radius": radius, "max_speed": max_speed, "time_step": dt,
-    });
-    for obstacles in [vec![poly.clone()], Vec::new()] {
-        let diffs = compare(&params, &obstacles, &queries, radius, max_speed, dt, &prm);
-        let mut sorted = diffs.clone();
-        sorted.sort_by(f64::total_cmp);
-        let within = diffs.iter().filter(|&&d| d <= 1e-4).count();
-        eprintln!(
-            "orca vs RVO2 ({} obstacle): {} velocities, largest difference {:.3e} m/s, median {:.3e}, within 1e-4 m/s: {within}",
-            obstacles.len(),
-            diffs.len(),
-            sorted[sorted.len() - 1],
-            sorted[sorted.len() / 2],
-        );
-        assert!(within * 3 >= diffs.len() * 2, "only {within} of {} agree to 1e-4 m/s", diffs.len());
-        // Every velocity is a velocity ORCA can return: at most the maximum speed.
-        assert!(sorted[sorted.len() - 1] <= 2.0 * max_speed + 1e-6);
-    }
+    // The polygon the planner flies around: its edges keep the centre the cylinder's radius
+    // from the axis at one agent radius from the edge.
+    let polygons = cylinders.iter().map(|&(c, r)| circumscribed_polygon(c, r - agent_radius, prm.polygon_sides)).collect();
+    (queries, polygons)
 }
 
-fn compare(
-    params: &serde_json::Value,
-    obstacles: &[Vec<[f64; 2]>],
-    queries: &[Vec<Agent>],
-    radius: f64,
-    max_speed: f64,
-    dt: f64,
-    prm: &OrcaParams,
-) -> Vec<f64> {
-    let theirs = rvo2(params, obstacles, queries);
+/// |Δv| between `orca_velocity` and RVO2 for every agent of every query.
+fn compare(obstacles: &[Vec<[f64; 2]>], queries: &[Vec<Agent>], radius: f64, max_speed: f64, dt: f64) -> Vec<f64> {
+    let prm = OrcaParams::default();
+    let (theirs, processed) = rvo2(&rvo2_params(radius, max_speed, dt), obstacles, queries);
+    assert!(processed.len() == obstacles.len() && processed.iter().zip(obstacles).all(|(a, b)| a.len() >= b.len()));
     let mut diffs = Vec::new();
     for (agents, vs) in queries.iter().zip(&theirs) {
         for (i, (p, v, pref)) in agents.iter().enumerate() {
@@ -128,30 +123,56 @@ fn compare(
                 time_horizon_obst_s: prm.time_horizon_obst_s,
                 obstacle_margin_m: radius,
             };
-            let ours = orca_velocity(&own, &nbrs, obstacles, &q);
+            let ours = orca_velocity(&own, &nbrs, &processed, &q);
             diffs.push((ours[0] - vs[i][0]).hypot(ours[1] - vs[i][1]));
         }
     }
     diffs
 }
 
-/// Where the two differ, and why: `dodgy_2d` gives an agent whose relative velocity is
-/// outside a neighbour's velocity obstacle the whole margin u to that obstacle (its line
-/// through v + u), where RVO2 (and the paper's ORCA_A|B) gives each agent half of it (v + u/2).
-/// Inside the velocity obstacle both take half, and agree, except on an exactly collinear
-/// approach, where the side to pass on is a tie-break (`dodgy_2d`: left, RVO2: right).
 #[test]
-fn orca_and_rvo2_differ_only_in_the_share_outside_the_velocity_obstacle() {
+fn orca_velocities_agree_with_rvo2_on_flights() {
     if !pyrvo() {
-        eprintln!("skipped: pyrvo is not importable (pip install --no-deps pyrvo)");
+        eprintln!("skipped: pyrvo is not importable (pip install --no-deps pyrvo, or set SWARMBENCH_PYRVO_PYTHON)");
         return;
     }
-    let prm = OrcaParams::default();
     let (radius, max_speed, dt) = (0.175, 0.4, 0.04);
-    let params = serde_json::json!({
-        "neighbor_dist": prm.neighbour_dist_m, "max_neighbors": prm.max_neighbours, "time_horizon": prm.time_horizon_s,
-        "time_horizon_obst": prm.time_horizon_obst_s, "radius": radius, "max_speed": max_speed, "time_step": dt,
-    });
+    let one = [([0.0, 0.0], 0.3)];
+    let three = [([0.0, 0.0], 0.3), ([0.9, 0.5], 0.25), ([-0.7, -0.8], 0.35)];
+    let (q1, polys1) = flight(&one);
+    let (q3, polys3) = flight(&three);
+    for (label, queries, polygons, degenerate) in
+        [("one cylinder", &q1, polys1.clone(), 0.0), ("no obstacle", &q1, Vec::new(), 0.0), ("three cylinders", &q3, polys3, 0.01)]
+    {
+        let diffs = compare(&polygons, queries, radius, max_speed, dt);
+        let worst = diffs.iter().copied().fold(0.0, f64::max);
+        let within = diffs.iter().filter(|&&d| d <= AGREE).count();
+        eprintln!("orca vs RVO2 ({label}): {} velocities, largest |Δv| {worst:.3e} m/s, within {AGREE:e}: {within}", diffs.len());
+        assert!(diffs.len() > 100);
+        let allowed = (degenerate * diffs.len() as f64).floor() as usize;
+        assert!(within + allowed >= diffs.len(), "{label}: only {within} of {} agree to {AGREE} m/s (largest {worst:.3e})", diffs.len());
+    }
+}
+
+/// Three two-agent cases where a whole-share ORCA or another tie-break would differ: at rest
+/// preferring to close (the constraint active outside the velocity obstacle: each agent takes
+/// half the margin, u/2), nearly head-on at speed (inside it), and exactly head-on (the side
+/// to pass on is a tie-break: both pass on the right).
+#[test]
+fn orca_takes_half_the_margin_and_breaks_ties_as_rvo2() {
+    if !pyrvo() {
+        eprintln!("skipped: pyrvo is not importable (pip install --no-deps pyrvo, or set SWARMBENCH_PYRVO_PYTHON)");
+        return;
+    }
+    let (radius, max_speed, dt) = (0.175, 0.4, 0.04);
+    let inside = vec![([0.0, 0.0], [0.4, 0.0], [0.4, 0.0]), ([2.0, 0.1], [-0.4, 0.0], [-0.4, 0.0])];
+    let collinear = vec![([0.0, 0.0], [0.4, 0.0], [0.4, 0.0]), ([2.0, 0.0], [-0.4, 0.0], [-0.4, 0.0])];
+    let outside = vec![([0.0, 0.0], [0.0, 0.0], [0.4, 0.0]), ([2.0, 0.0], [0.0, 0.0], [-0.4, 0.0])];
+    let queries = [inside, outside, collinear];
+    let diffs = compare(&[], &queries, radius, max_speed, dt);
+    assert!(diffs.iter().all(|&d| d < 1e-5), "{diffs:?}");
+    let prm = OrcaParams::default();
+    let disc = |a: &Agent| Disc { p: a.0, v: a.1, radius, responsibility: 1.0 };
     let q = |pref| Query {
         pref_velocity: pref,
         max_speed,
@@ -160,21 +181,10 @@ fn orca_and_rvo2_differ_only_in_the_share_outside_the_velocity_obstacle() {
         time_horizon_obst_s: prm.time_horizon_obst_s,
         obstacle_margin_m: radius,
     };
-    let disc = |p, v| Disc { p, v, radius, responsibility: 1.0 };
-    // Nearly head-on at full speed: inside each other's velocity obstacle.
-    let inside = vec![([0.0, 0.0], [0.4, 0.0], [0.4, 0.0]), ([2.0, 0.1], [-0.4, 0.0], [-0.4, 0.0])];
-    // Exactly head-on: the side is a tie-break, and the two break it differently.
-    let collinear = vec![([0.0, 0.0], [0.4, 0.0], [0.4, 0.0]), ([2.0, 0.0], [-0.4, 0.0], [-0.4, 0.0])];
-    // At rest, preferring to close: outside it, the constraint active.
-    let outside = vec![([0.0, 0.0], [0.0, 0.0], [0.4, 0.0]), ([2.0, 0.0], [0.0, 0.0], [-0.4, 0.0])];
-    let theirs = rvo2(&params, &[], &[inside.clone(), outside.clone(), collinear.clone()]);
-    let ours = |agents: &[Agent]| orca_velocity(&disc(agents[0].0, agents[0].1), &[disc(agents[1].0, agents[1].1)], &[], &q(agents[0].2));
-    let (a, b) = (ours(&inside), theirs[0][0]);
-    assert!((a[0] - b[0]).hypot(a[1] - b[1]) < 1e-5, "inside: {a:?} vs RVO2 {b:?}");
-    // Outside: the margin to the cut-off circle is u = 2/τ − 0.35/τ = 0.165 m/s along x.
-    let (a, b) = (ours(&outside), theirs[1][0]);
-    assert!((a[0] - 0.165).abs() < 1e-5 && (b[0] - 0.0825).abs() < 1e-5, "outside: {a:?} vs RVO2 {b:?}");
-    // Collinear: the same speed, mirrored sides (`dodgy_2d` turns left, RVO2 right).
-    let (a, b) = (ours(&collinear), theirs[2][0]);
-    assert!((a[0] - b[0]).abs() < 1e-5 && (a[1] + b[1]).abs() < 1e-5 && a[1] > 0.0, "collinear: {a:?} vs RVO2 {b:?}");
+    // Outside: the margin to the cut-off circle is u = 2/τ − 0.35/τ = 0.165 m/s, half each.
+    let a = orca_velocity(&disc(&queries[1][0]), &[disc(&queries[1][1])], &[], &q(queries[1][0].2));
+    assert!((a[0] - 0.0825).abs() < 1e-9 && a[1].abs() < 1e-9, "outside: {a:?}");
+    // Head-on: the first agent (flying +x) passes on the right, to −y.
+    let a = orca_velocity(&disc(&queries[2][0]), &[disc(&queries[2][1])], &[], &q(queries[2][0].2));
+    assert!(a[1] < -1e-3, "collinear: {a:?}");
 }
