@@ -147,7 +147,8 @@ fn orca_velocities_agree_with_rvo2_on_flights() {
         let diffs = compare(&polygons, queries, radius, max_speed, dt);
         let worst = diffs.iter().copied().fold(0.0, f64::max);
         let within = diffs.iter().filter(|&&d| d <= AGREE).count();
-        eprintln!("orca vs RVO2 ({label}): {} velocities, largest |Δv| {worst:.3e} m/s, within {AGREE:e}: {within}", diffs.len());
+        let agreeing = diffs.iter().copied().filter(|&d| d <= AGREE).fold(0.0, f64::max);
+        eprintln!("orca vs RVO2 ({label}): {} velocities, largest |Δv| {worst:.3e} m/s, within {AGREE:e}: {within} (largest of them {agreeing:.3e})", diffs.len());
         assert!(diffs.len() > 100);
         let allowed = (degenerate * diffs.len() as f64).floor() as usize;
         assert!(within + allowed >= diffs.len(), "{label}: only {within} of {} agree to {AGREE} m/s (largest {worst:.3e})", diffs.len());
