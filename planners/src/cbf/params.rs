@@ -8,17 +8,20 @@ use serde::{Deserialize, Serialize};
 /// Every field has a default; unknown fields are rejected.
 ///
 /// Wang, Ames & Egerstedt (T-RO 2017) leave γ, D_s and α to the vehicle; here D_s is the
-/// scenario's ξ_pr (UAVs) or safety radius (cylinders), α the largest braking acceleration
-/// available in every direction (the smallest magnitude bound of the acceleration box, the
-/// radius of the ball inside it), and γ = 1 (ours). The nominal controller is the benchmark's
+/// scenario's ξ_pr (UAVs) or safety radius (cylinders), α each UAV's braking capability along
+/// the pair's line within the acceleration box (the smooth lower bound r(n) of
+/// [`super::capability`]: 0.5 m/s² for every horizontal direction in the field's box, 0.1
+/// vertically; a pair's A = r(n) + r(−n), a cylinder's A = r(n)), and γ = 1 (ours). The nominal controller is the benchmark's
 /// PD attraction (the `apf` law without repulsions: k_p = 1, k_v = 2, capped at 0.5 m/s²).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct CbfParams {
     /// γ of the certificate ḣ ≥ −γh³ (1).
     pub gamma: f64,
-    /// α, m/s²; `None` = the smallest magnitude bound of the scenario's acceleration box. In a
-    /// TOML file give a number.
+    /// An explicit constant α, m/s², overriding the box's braking capability: every UAV then
+    /// brakes at α in every direction (a pair's A = 2α, each UAV taking half of b; a cylinder's
+    /// A = α). `None` (the default, the key left out) = the box's capability along each pair's
+    /// line. The ball inside the field's box is α = 0.1.
     pub alpha_m_s2: Option<f64>,
     /// k_p of the nominal PD law, 1/s² (1).
     pub k_p: f64,
