@@ -16,9 +16,17 @@
 //! `face_tolerance_m` of a neighbour's face takes, for `right_hand_hold_s`, a temporary goal to
 //! the right along that face.
 //!
+//! The terminal weight is `luis_qp`'s rule ([`crate::luis_qp::terminal_weight`]): Q = 1000, and
+//! 10000 within 1 m of the goal the QP steers to.
+//!
 //! A QP infeasible in its cell (the double integrator may not brake in time when a cell
-//! shrinks) flies the APF backup for that h, reported `failed`.
+//! shrinks) does what the method does without a new plan: the UAV keeps following its last
+//! feasible plan while that plan still covers the present (made less than K·h ago), else it
+//! brakes ([`brake::braking_plan`]) and follows that. Either step is reported `stalled`: the
+//! planner flies its own plan, not a backup law. Only a QP Clarabel cannot take at all
+//! (non-finite data or solution) flies the APF backup, reported `failed`.
 
+mod brake;
 pub mod cell;
 mod params;
 
@@ -27,7 +35,7 @@ pub use params::BvcParams;
 use crate::apf::{self, Envelope};
 use crate::error::FieldError;
 use crate::geometry::Vec3;
-use crate::luis_qp::{solve_qp, QpData, Weights, ZohPlan};
+use crate::luis_qp::{solve_qp, terminal_weight, QpData, QpError, Weights, ZohPlan};
 use crate::planner::{BuildContext, Complexity, Observation, Plan, Planner, PlannerKind, PlannerParams, SolveStatus, UavPlan, UavState};
 use crate::scenario::{Horizon, Scenario};
 use crate::timing::{time_solver, time_uav};
@@ -99,9 +107,10 @@ impl Bvc {
         vmax.max(v0.norm()) * self.params.step_s * self.params.steps as f64
     }
 
-    /// The plan being followed, `elapsed` s into it.
-    fn follow(&self, i: usize, st: &UavState, elapsed: f64) -> Option<Plan> {
-        let (plan, _, status, objective) = self.agents[i].last.as_ref()?;
+    /// The plan being followed, at time `now_s`.
+    fn follow(&self, i: usize, st: &UavState, now_s: f64) -> Option<Plan> {
+        let (plan, made_s, status, objective) = self.agents[i].last.as_ref()?;
+        let elapsed = now_s - made_s;
         let n = self.horizon.stages;
         let prediction = plan.resample(elapsed, st.p, st.v, n, self.horizon.horizon_s / n as f64);
         Some(Plan {
@@ -144,7 +153,8 @@ impl Bvc {
             velocity_box: true,
             separations: &seps,
             weights: Weights {
-                q: prm.q,
+                // No collision is predicted: the cell keeps the plan apart.
+                q: terminal_weight((st.p - goal).norm(), false, prm.q_far, prm.q_near, prm.near_goal_m),
                 r: prm.r,
                 s: prm.s,
                 relax_linear: prm.relax_linear,
@@ -175,6 +185,7 @@ impl Bvc {
                     replanned: true,
                 }
             }
+            Err(QpError::Status(_)) => self.keep_or_brake(obs.time_s, i, &st, solver_time_s),
             Err(_) => {
                 let (input, prediction) = apf::backup(obs, i, &agent.target, &self.env, &self.horizon, &prm.backup);
                 agent.last = None;
@@ -183,12 +194,29 @@ impl Bvc {
             }
         }
     }
+
+    /// After an infeasible cell QP: the last plan while it covers `now_s` (made less than K·h
+    /// ago), else a braking plan made now; either reported `stalled`.
+    fn keep_or_brake(&mut self, now_s: f64, i: usize, st: &UavState, solver_time_s: f64) -> Plan {
+        let prm = self.params;
+        let plan_s = prm.step_s * prm.steps as f64;
+        let agent = &mut self.agents[i];
+        match agent.last.as_mut() {
+            Some((_, made_s, status, _)) if now_s - *made_s < plan_s - 1e-9 => *status = SolveStatus::Stalled,
+            _ => {
+                let brake = brake::braking_plan(&st.v, &self.env.bounds, prm.step_s, prm.steps);
+                agent.last = Some((brake, now_s, SolveStatus::Stalled, f64::NAN));
+            }
+        }
+        let plan = self.follow(i, st, now_s).expect("a plan was just kept or made");
+        self.agents[i].applied = plan.input;
+        Plan { solver_time_s: Some(solver_time_s), replanned: true, ..plan }
+    }
 }
 
 impl Planner for Bvc {
     fn plan(&mut self, obs: &Observation<'_>) -> Vec<UavPlan> {
-        let elapsed = self.last_solve_s.map(|t| obs.time_s - t);
-        let solve = elapsed.is_none_or(|e| e >= self.params.step_s - 1e-9);
+        let solve = self.last_solve_s.is_none_or(|t| obs.time_s - t >= self.params.step_s - 1e-9);
         if solve {
             self.last_solve_s = Some(obs.time_s);
             self.last_size = (0, 0);
@@ -197,14 +225,15 @@ impl Planner for Bvc {
             .map(|i| {
                 time_uav(|| {
                     let st = obs.states[i];
-                    let followed = if solve { None } else { self.follow(i, &st, elapsed.unwrap_or(0.0)) };
+                    let followed = if solve { None } else { self.follow(i, &st, obs.time_s) };
                     match followed {
                         Some(plan) => {
                             self.agents[i].applied = plan.input;
                             plan
                         }
                         None if solve => self.solve_one(obs, i),
-                        // The last solve failed: the backup law flies until the next solve.
+                        // Clarabel could not take the last QP: the backup law flies until the
+                        // next solve.
                         None => {
                             let (input, prediction) =
                                 apf::backup(obs, i, &self.agents[i].target, &self.env, &self.horizon, &self.params.backup);

@@ -9,7 +9,8 @@ use serde::{Deserialize, Serialize};
 /// Every field has a default; unknown fields are rejected.
 ///
 /// The MPC is `luis_qp`'s (its horizon, model, cost and bounds: K = 15 zero-order-hold steps of
-/// h = 0.2 s, terminal weight Q = 1000, R = 1, S = 10, the acceleration and velocity boxes), so
+/// h = 0.2 s, terminal weight Q = 1000, 10000 within 1 m of the goal
+/// ([`crate::luis_qp::terminal_weight`]), R = 1, S = 10, the acceleration and velocity boxes), so
 /// the two planners differ only in how they keep apart: `luis_qp` by on-demand linearized
 /// constraints, `bvc` by the buffered Voronoi cell at every step of the horizon. The deadlock
 /// defaults are ours (Zhou et al. give the rule, not numbers): a UAV slower than 0.05 m/s
@@ -22,8 +23,12 @@ pub struct BvcParams {
     pub step_s: f64,
     /// K: steps of the MPC horizon (15).
     pub steps: usize,
-    /// Q on the final position error (1000).
-    pub q: f64,
+    /// Q on the final position error farther than `near_goal_m` from the goal (1000, `luis_qp`'s).
+    pub q_far: f64,
+    /// Q on the final position error within `near_goal_m` of the goal (10000, `luis_qp`'s).
+    pub q_near: f64,
+    /// Distance to the goal the QP steers to below which `q_near` applies, m (1).
+    pub near_goal_m: f64,
     /// R on the inputs (1).
     pub r: f64,
     /// S on the input changes (10).
@@ -44,8 +49,10 @@ pub struct BvcParams {
     pub right_hand_offset_m: f64,
     /// How long the temporary goal is kept once chosen, s (1).
     pub right_hand_hold_s: f64,
-    /// Gains of the APF law flown when the MPC is infeasible in its cell (Remark 4 of the
-    /// Cui et al. paper, the benchmark's common backup).
+    /// Gains of the APF law flown when Clarabel cannot solve the MPC at all (bad data or a
+    /// non-finite solution; Remark 4 of the Cui et al. paper, the benchmark's common backup).
+    /// An MPC infeasible in its cell is not such a failure: the UAV keeps its last plan or
+    /// brakes.
     pub backup: ApfParams,
 }
 
@@ -54,7 +61,9 @@ impl Default for BvcParams {
         Self {
             step_s: 0.2,
             steps: 15,
-            q: 1000.0,
+            q_far: 1000.0,
+            q_near: 10000.0,
+            near_goal_m: 1.0,
             r: 1.0,
             s: 10.0,
             cell_relaxation_m: 1e-3,
@@ -75,7 +84,9 @@ impl PlannerParams for BvcParams {
             return Err(FieldError::new("steps", "expected at least 1 step"));
         }
         for (name, v) in [
-            ("q", self.q),
+            ("q_far", self.q_far),
+            ("q_near", self.q_near),
+            ("near_goal_m", self.near_goal_m),
             ("r", self.r),
             ("s", self.s),
             ("relax_linear", self.relax_linear),

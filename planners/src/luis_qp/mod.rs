@@ -37,6 +37,7 @@ mod zoh;
 pub use on_demand::{ellipsoidal_distance, neighbour_separations, obstacle_separations, Separation};
 pub use params::{InitialHorizon, LuisQpParams, Placement, Replan};
 pub use qp::{size as qp_size, solve as solve_qp, solve_with_retries, QpData, QpError, QpSolution, Weights};
+pub use step::terminal_weight;
 pub use zoh::ZohPlan;
 
 use crate::apf::Envelope;

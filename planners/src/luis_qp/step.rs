@@ -23,13 +23,22 @@ pub(super) struct Made {
     pub objective: f64,
 }
 
+/// Q of the authors (`solveSoftDMPCbound.m:43-58`) on the final position error: `q_near` within
+/// `near_goal_m` of the goal when no collision is predicted, `q_far` otherwise.
+pub fn terminal_weight(distance_to_goal_m: f64, collision: bool, q_far: f64, q_near: f64, near_goal_m: f64) -> f64 {
+    if !collision && distance_to_goal_m < near_goal_m {
+        q_near
+    } else {
+        q_far
+    }
+}
+
 /// Q and S of the authors (`solveSoftDMPCbound.m:43-58`): collision weights when a violation
 /// is predicted, the larger Q within 1 m of the goal otherwise.
 fn weights(lq: &LuisQp, p: &Vec3, target: &Vec3, collision: bool) -> Weights {
     let prm = &lq.params;
-    let near = !collision && (p - target).norm() < prm.near_goal_m;
     Weights {
-        q: if near { prm.q_near } else { prm.q_far },
+        q: terminal_weight((p - target).norm(), collision, prm.q_far, prm.q_near, prm.near_goal_m),
         r: prm.r,
         s: if collision { prm.s_collision } else { prm.s_free },
         relax_linear: prm.relax_linear,
