@@ -17,7 +17,8 @@
 //! active multiplier reaches zero and that row is dropped (then p is tried again). When z = 0
 //! (g_p in the span of N) and no multiplier can decrease, p can never be satisfied together with
 //! the active rows: the problem is infeasible. With H = I the method's J = L⁻ᵀQ is the Q of the
-//! QR factorization of N, recomputed at each step (at most a few dozen columns of length ≤ 60).
+//! QR factorization of N, recomputed at each step (N has at most as many columns as there are
+//! variables: 3, or 3 + one slack per certificate).
 
 use nalgebra::{DMatrix, DVector};
 
@@ -28,8 +29,9 @@ pub enum Projection {
     Solved { x: DVector<f64>, iterations: u32 },
     /// No x satisfies G x ≤ h.
     Infeasible,
-    /// The step cap (10·(rows + variables), never reached on a non-degenerate problem) was hit.
-    IterationLimit,
+    /// The step cap (10·(rows + variables)) was hit, or the active normals became numerically
+    /// dependent: no answer.
+    Unsolved,
 }
 
 /// A row is violated if g_pᵀx − h_p exceeds this fraction of 1 + |h_p| (rows scaled to unit
@@ -70,9 +72,9 @@ pub fn project(x0: &DVector<f64>, g: &DMatrix<f64>, h: &DVector<f64>) -> Project
         loop {
             iterations += 1;
             if iterations > cap {
-                return Projection::IterationLimit;
+                return Projection::Unsolved;
             }
-            let (z, r) = split(&gs, &active, &gp);
+            let Some((z, r)) = split(&gs, &active, &gp) else { return Projection::Unsolved };
             let zz = z.norm_squared();
             let full = if zz > PARALLEL * PARALLEL { (gp.dot(&x) - hs[p]) / zz } else { f64::INFINITY };
             let (partial, blocking) = r
@@ -105,7 +107,7 @@ pub fn project(x0: &DVector<f64>, g: &DMatrix<f64>, h: &DVector<f64>) -> Project
             u.remove(blocking);
         }
     }
-    Projection::IterationLimit
+    Projection::Unsolved
 }
 
 /// The inactive row violated the most (by more than the tolerance), if any.
@@ -122,18 +124,19 @@ fn most_violated(g: &DMatrix<f64>, h: &DVector<f64>, x: &DVector<f64>, active: &
     worst
 }
 
-/// gp = z + N·r with z orthogonal to the active normals N (columns g_j, j ∈ active).
-fn split(g: &DMatrix<f64>, active: &[usize], gp: &DVector<f64>) -> (DVector<f64>, DVector<f64>) {
+/// gp = z + N·r with z orthogonal to the active normals N (columns g_j, j ∈ active); None if
+/// N is numerically rank-deficient.
+fn split(g: &DMatrix<f64>, active: &[usize], gp: &DVector<f64>) -> Option<(DVector<f64>, DVector<f64>)> {
     if active.is_empty() {
-        return (gp.clone(), DVector::zeros(0));
+        return Some((gp.clone(), DVector::zeros(0)));
     }
     let cols: Vec<DVector<f64>> = active.iter().map(|&j| g.row(j).transpose()).collect();
     let qr = DMatrix::from_columns(&cols).qr();
     let (q, rr) = (qr.q(), qr.r());
     let qg = q.transpose() * gp;
     let z = gp - &q * &qg;
-    let r = rr.solve_upper_triangular(&qg).unwrap_or_else(|| DVector::from_element(active.len(), f64::NAN));
-    (z, r)
+    let r = rr.solve_upper_triangular(&qg)?;
+    r.iter().all(|x| x.is_finite()).then_some((z, r))
 }
 
 #[cfg(test)]
