@@ -3,7 +3,7 @@
 
 use crate::common;
 
-use planners::cbf::{ball_radius, Pair};
+use planners::cbf::{Capability, Certificate};
 use planners::Scenario;
 use sim::metrics::{summarize, Summary};
 use sim::records::RunRecord;
@@ -46,19 +46,20 @@ fn a_uav_at_its_goal_stays_there() {
 }
 
 /// `cbf` on 8 UAVs swapping across a 1.5 m circle: the smallest pairwise barrier h over all
-/// steps and pairs, evaluated at the true states.
+/// steps and pairs, evaluated at the true states with the braking the planner certifies (the
+/// box's capability along each pair's line).
 #[test]
 fn cbf_keeps_every_pairwise_barrier_on_a_dense_swap() {
     let s = common::circle_swap(8, 1.5, 60.0);
     let (rec, f) = fly("cbf", &s);
-    let alpha = ball_radius(&s.bounds);
+    let c = Capability::of_box(&s.bounds);
     let n = s.uavs.len();
     let mut worst = f64::INFINITY;
     for step in rec.records.chunks(n) {
         for i in 0..n {
             for j in i + 1..n {
                 let (a, b) = (&step[i].state, &step[j].state);
-                let h = Pair { dp: a.p - b.p, dv: a.v - b.v, ds: s.safety.xi_pr, a: 2.0 * alpha }.h();
+                let h = Certificate::new(a.p - b.p, a.v - b.v, s.safety.xi_pr, &c, Some(&c)).pair.h();
                 worst = worst.min(h);
             }
         }

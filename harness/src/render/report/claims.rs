@@ -441,14 +441,23 @@ fn comm_delay(t: &SummaryTable) -> Verdict {
     }
 }
 
-fn five_uav_line(t: &SummaryTable, three: Option<&SummaryTable>) -> Verdict {
-    // Both flights on one clock: CPU only if both summaries have it.
+fn five_uav_line(t: &SummaryTable, paper_3uav: Option<&SummaryTable>) -> Verdict {
+    // The three-UAV flight of this experiment (flown interleaved with the five), else
+    // paper_3uav's; both on one clock: CPU only if both summaries have it.
+    let n = t.f64s(S::N_UAVS.name);
+    let five_row = n.iter().position(|x| *x == 5.0).unwrap_or(0);
+    let (three, three_row, apart) = match n.iter().position(|x| *x == 3.0) {
+        Some(r) => (Some(t), r, false),
+        None => (paper_3uav, 0, true),
+    };
     let clock = match three {
         Some(s) if cost_clock(s) == cost_clock(t) => cost_clock(t),
         _ => wall_clock(),
     };
-    let five_i = Interval::at(t, 0, clock);
-    let three_i = three.map_or(Interval::point(f64::NAN), |s| Interval::at(s, 0, clock));
+    let five_i = Interval::at(t, five_row, clock);
+    let three_i = three.map_or(Interval::point(f64::NAN), |s| Interval::at(s, three_row, clock));
+    let flown = if apart { "the two flights are two experiments, flown apart" } else { "both flown in this experiment, interleaved" };
+    let five_at = |c: &str| t.f64s(c).get(five_row).copied().unwrap_or(f64::NAN);
     let (five, three_t) = (five_i.point, three_i.point);
     let ratio = five_i.over(three_i);
     Verdict {
@@ -458,9 +467,9 @@ fn five_uav_line(t: &SummaryTable, three: Option<&SummaryTable>) -> Verdict {
             (&format!("per-UAV {} time per replan, 3 UAVs (s)", clock.name), three_i.text(), "0.0441 (per step)".into()),
         ]),
         claims: vec![
-            holds(all_reached(t), |y| format!("All five UAVs reach the line formation: {} (t = {} s, min separation {} m).", y, fmt_num(first(t, S::T_FINAL_S.name)), fmt_num(first(t, S::MIN_INTER_UAV_DISTANCE.name)))),
+            holds(t.strs(S::REACHED.name).get(five_row).is_some_and(|r| r == "true"), |y| format!("All five UAVs reach the line formation: {} (t = {} s, min separation {} m).", y, fmt_num(five_at(S::T_FINAL_S.name)), fmt_num(five_at(S::MIN_INTER_UAV_DISTANCE.name)))),
             timing_claim(at_most(ratio, 1.0), &[five, three_t], |y| format!(
-                "Per-UAV compute per replan for five UAVs not above three UAVs' (the paper's words): {} (ratio {}, {}; {}; the paper's is 0.87; the two flights are two experiments, flown apart).",
+                "Per-UAV compute per replan for five UAVs not above three UAVs' (the paper's words): {} (ratio {}, {}; {}; the paper's is 0.87; {flown}).",
                 y,
                 ratio.text(),
                 margin(ratio, 1.0),
