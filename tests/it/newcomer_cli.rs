@@ -148,12 +148,14 @@ fn report_after_one_experiment_keeps_every_other_sections_verdicts() {
     let results = d.path().join("results");
     let copied = Command::new("cp").arg("-r").arg(root().join("results")).arg(&results).status().unwrap();
     assert!(copied.success());
-    // As on a fresh clone: the Parquet tables are not committed.
+    // As on a fresh clone: the Parquet tables are not committed; and without Table 3's table,
+    // so that the flight_sim section must be kept from the committed text.
     for entry in walk(&results) {
         if entry.extension().is_some_and(|x| x == "parquet") {
             std::fs::remove_file(entry).unwrap();
         }
     }
+    std::fs::remove_file(results.join("flight_sim/per_uav_times.csv")).unwrap();
     let committed = std::fs::read_to_string(root().join("results/REPORT.md")).unwrap();
     let (exps, res) = (root().join("experiments"), results.to_str().unwrap().to_string());
     let o = swarmbench(&root(), &["run", "experiments/paper_3uav.toml", "--out", &res, "--force"], &[]);
@@ -216,7 +218,7 @@ fn report_after_one_experiment_keeps_every_other_sections_verdicts() {
     let section = |r: &str| r.split("\n## ").find(|s| s.starts_with("flight_sim\n")).map(String::from).unwrap();
     let kept = section(&now);
     assert_eq!(kept.matches("*Kept from the previous REPORT.md:").count(), 1, "{kept}");
-    assert!(kept.contains("steps.parquet"), "{kept}");
+    assert!(kept.contains("per_uav_times.csv"), "{kept}");
     // A second report keeps it again without stacking notes.
     let o = swarmbench(d.path(), &["report", "--experiments", exps.to_str().unwrap(), "--results", &res], &[]);
     assert!(o.status.success(), "{}", text(&o));
@@ -234,4 +236,26 @@ fn walk(dir: &Path) -> Vec<PathBuf> {
         }
     }
     out
+}
+
+/// Every verdict of REPORT is computable from committed files: on a copy of the committed
+/// results with every Parquet table deleted (as on a fresh clone), `report` writes REPORT.md
+/// identical to the committed one, byte for byte, and keeps no section from an earlier text.
+#[test]
+fn report_without_any_parquet_reproduces_the_committed_report_exactly() {
+    let d = tempfile::tempdir().unwrap();
+    let results = d.path().join("results");
+    assert!(Command::new("cp").arg("-r").arg(root().join("results")).arg(&results).status().unwrap().success());
+    for entry in walk(&results) {
+        if entry.extension().is_some_and(|x| x == "parquet") {
+            std::fs::remove_file(entry).unwrap();
+        }
+    }
+    let exps = root().join("experiments");
+    let o = swarmbench(d.path(), &["report", "--experiments", exps.to_str().unwrap(), "--results", results.to_str().unwrap()], &[]);
+    assert!(o.status.success(), "{}", text(&o));
+    assert!(!stderr(&o).contains("kept the section"), "{}", text(&o));
+    let committed = std::fs::read_to_string(root().join("results/REPORT.md")).unwrap();
+    let now = std::fs::read_to_string(results.join("REPORT.md")).unwrap();
+    assert!(now == committed, "REPORT.md differs from the committed one when regenerated without Parquet");
 }

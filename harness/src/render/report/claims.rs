@@ -192,9 +192,10 @@ pub fn separation_claim(t: &SummaryTable, lead: &str) -> Claim {
         return note(format!("{lead} ≥ ξ_pr: {NO_DATA} (the summary lacks the separation margin or the safety tolerance)."))
             .measured("min separation − ξ_pr (mm)", f64::NAN);
     }
+    let who = who_fails(t, S::SEPARATION_VIOLATION_DEPTH_M.name, S::SEPARATION_VIOLATION_DURATION_S.name, tol);
     holds(m >= -tol, |y| {
         format!(
-            "{lead} ≥ {} (within {}): {y} (min {} m, {} from ξ_pr).",
+            "{lead} ≥ {} (within {}): {y} (min {} m, {} from ξ_pr{who}).",
             xi_pr_text(t),
             tolerance_text(tol),
             fmt_num(t.min_of(S::MIN_INTER_UAV_DISTANCE.name)),
@@ -216,8 +217,24 @@ pub fn obstacle_claim(t: &SummaryTable, lead: &str, aside: &str) -> Claim {
             .measured("min obstacle clearance (mm)", f64::NAN);
     }
     let aside = if aside.is_empty() { String::new() } else { format!("; {aside}") };
-    holds(c >= -tol, |y| format!("{lead} (within {}): {y} (min distance − safety radius {}{aside}).", tolerance_text(tol), mm(c)))
+    let who = who_fails(t, S::OBSTACLE_VIOLATION_DEPTH_M.name, S::OBSTACLE_VIOLATION_DURATION_S.name, tol);
+    holds(c >= -tol, |y| format!("{lead} (within {}): {y} (min distance − safety radius {}{who}{aside}).", tolerance_text(tol), mm(c)))
         .measured("min obstacle clearance (mm)", 1e3 * c)
+}
+
+/// "; not kept by dnmpc (an intrusion of 23.0 mm for 7.6 s)": who fails a claim over the runs
+/// of `t`, from their deepest violation (`depth` column) and its duration, deeper than the
+/// tolerance; empty when no run fails or the summary lacks the columns.
+fn who_fails(t: &SummaryTable, depth: &str, duration: &str, tol: f64) -> String {
+    let rows: Vec<(String, f64, f64)> = t
+        .strs(S::PLANNER.name)
+        .into_iter()
+        .zip(t.f64s(depth))
+        .zip(t.f64s(duration))
+        .map(|((p, d), s)| (p, d, s))
+        .collect();
+    let who = super::words::failing(&rows, tol);
+    if who.is_empty() { String::new() } else { format!("; not kept by {}", who.join(", ")) }
 }
 
 /// The verdict for experiment `name`; `others` gives access to other experiments' summaries.
@@ -264,6 +281,18 @@ fn first(t: &SummaryTable, col: &str) -> f64 {
     t.f64s(col).first().copied().unwrap_or(f64::NAN)
 }
 
+/// Which planners of `t` reached and which did not: "of dnmpc, cnmpc; not luis_qp".
+fn reached_words(t: &SummaryTable) -> String {
+    let (planners, reached) = (t.strs(S::PLANNER.name), t.strs(S::REACHED.name));
+    let (yes, no): (Vec<_>, Vec<_>) = planners.iter().zip(&reached).partition(|(_, r)| *r == "true");
+    let names = |v: Vec<(&String, &String)>| v.into_iter().map(|(p, _)| p.as_str()).collect::<Vec<_>>().join(", ");
+    match (yes.is_empty(), no.is_empty()) {
+        (_, true) => format!("all of {}", names(yes)),
+        (true, false) => format!("none of {}", names(no)),
+        (false, false) => format!("{} did; {} did not", names(yes), names(no)),
+    }
+}
+
 fn all_reached(t: &SummaryTable) -> bool {
     t.strs(S::REACHED.name).iter().all(|r| r == "true")
 }
@@ -291,9 +320,9 @@ fn paper_3uav(t: &SummaryTable) -> Verdict {
             holds(all_reached(t), |y| format!("All UAVs reach their targets: {} (t = {} s).", y, fmt_num(g(S::T_FINAL_S.name))))
                 .measured("time to goal (s)", g(S::T_FINAL_S.name)),
             separation_claim(t, "Inter-UAV separation throughout"),
-            obstacle_claim(t, "Every obstacle's safety radius kept", "the soft penalty lets UAVs graze it, ERRATA expects 1–3 cm inside"),
+            obstacle_claim(t, "Every obstacle's safety radius kept", "the soft penalty lets UAVs inside it, ERRATA expects 1–3 cm"),
             holds((g(S::AVG_TRAJECTORY_COST.name) / 1.5411 - 1.0).abs() <= 0.1, |y| format!(
-                "Average trajectory cost within 10 % of the paper's 1.5411: {} ({}, {:+.1} %).",
+                "Average trajectory cost within 10 % of the paper's 1.5411 (ours: the 10 % band): {} ({}, {:+.1} %).",
                 y,
                 fmt_num(g(S::AVG_TRAJECTORY_COST.name)),
                 100.0 * (g(S::AVG_TRAJECTORY_COST.name) / 1.5411 - 1.0)
@@ -330,7 +359,7 @@ fn sweep_m(t: &SummaryTable) -> Verdict {
         comparison: String::new(),
         claims: vec![
             timing_claim(rising, &points, |y| format!(
-                "Average computation time per replan increases with M (each M's at least 95 % of the previous M's): {} ({}; M = {} → {} s; wall clock, the same medians: {} s).",
+                "Average computation time per replan increases with M (ours: each M's at least 95 % of the previous M's): {} ({}; M = {} → {} s; wall clock, the same medians: {} s).",
                 y,
                 basis(t, clock),
                 list(&m),
@@ -345,15 +374,15 @@ fn sweep_m(t: &SummaryTable) -> Verdict {
                 list(&iterations)
             )))
             .measured("evaluations per replan at the last M ÷ at the first", last_over_first(&evaluations)),
-            holds(non_increasing(&acc, 0.01), |y| format!("Accumulated trajectory cost Σ_k J·Δ falls with M: {} ({}).", y, list(&acc)))
-                .measured("accumulated cost at the last M ÷ at the first", last_over_first(&acc)),
-            holds(saturates, |y| format!("… and saturates after M ≈ 4: {}.", y)).measured("improvement after M = 4 ÷ before", improvement_after),
             holds(non_increasing(&avg, 0.01), |y| format!(
-                "Mean per-step trajectory cost falls with M: {} ({}) — as the ERRATA predict, finer M flies faster, so fewer cheap steps near the targets are averaged.",
+                "Average (per-step) trajectory cost falls with M (the paper's Fig. 8 claim): {} ({}) — as the ERRATA predict, finer M flies faster, so fewer cheap steps near the targets are averaged.",
                 y,
                 list(&avg)
             ))
             .measured("mean cost at the last M ÷ at the first", last_over_first(&avg)),
+            holds(non_increasing(&acc, 0.01), |y| format!("Accumulated trajectory cost Σ_k J·Δ falls with M (ours, a substitute for the paper's average that no faster arrival can flatter): {} ({}).", y, list(&acc)))
+                .measured("accumulated cost at the last M ÷ at the first", last_over_first(&acc)),
+            holds(saturates, |y| format!("… and saturates after M ≈ 4: {}.", y)).measured("improvement after M = 4 ÷ before", improvement_after),
         ],
         ..Verdict::default()
     }
@@ -539,7 +568,7 @@ fn table2(t: &SummaryTable) -> Verdict {
     let faster = |l: &'static str| {
         timing_claim(at_least(speedup_i(l), 5.0), &[speedup(l)], |y| {
             format!(
-                "DNMPC (native) at least 5× faster per replan than {l}: {} ({}×, {}; {}).",
+                "DNMPC (native) at least 5× faster per replan than {l} (ours: the paper reports 8.5× over CNMPC and 10.1× over NMPC [22], no threshold): {} ({}×, {}; {}).",
                 y,
                 speedup_i(l).text(),
                 margin(speedup_i(l), 5.0),
@@ -580,7 +609,7 @@ fn table2(t: &SummaryTable) -> Verdict {
                 fmt_num(luis_cost)
             )))
             .measured("luis_nlp cost ÷ the lower of CNMPC, DNMPC", luis_cost / cn_cost.min(dn_cost)),
-            holds(all_reached(t), |y| format!("Every planner reaches the targets: {}.", y))
+            holds(all_reached(t), |y| format!("Every planner reaches the targets: {} ({}).", y, reached_words(t)))
                 .measured("share of planners reaching", t.strs(S::REACHED.name).iter().filter(|r| *r == "true").count() as f64 / t.height().max(1) as f64),
         ],
         ..Verdict::default()

@@ -91,11 +91,7 @@ fn per_n_sentence(runs: &[FieldRun]) -> String {
                 cells.iter().filter(|c| c.capped > 0).map(|c| format!("{} ({} capped)", c.planner, c.capped)).collect();
             format!(
                 "n = {n}: {}; {}",
-                if all.is_empty() {
-                    format!("no planner succeeds on every instance (best: {best})")
-                } else {
-                    format!("every instance: {}", all.join(", "))
-                },
+                super::words::all_instances(&all, best, cells.iter().map(|c| c.runs).max().unwrap_or(0)),
                 if capped.is_empty() { "no run capped".to_string() } else { format!("capped: {}", capped.join(", ")) }
             )
         })
@@ -148,7 +144,9 @@ pub fn section(exps: &[Experiment], read: &dyn Fn(&str) -> Option<SummaryTable>)
     let mut out = format!(
         "## {HEADING}\n\nThe field's benchmark (docs/field-benchmark.md): circle swaps, random transitions and forests flown by \
          DNMPC, CNMPC (n ≤ 8), the QP after Luis & Schoellig, ORCA, buffered Voronoi cells, safety barrier certificates, APF and \
-         Hybrid A* (planar cases only), each at its authors' parameters. A cell is k/N: the runs with outcome `success` and safety \
+         Hybrid A* (planar cases only). Whose parameters each flies with: the authors' defaults for ORCA (RVO2's), luis_qp and \
+         Hybrid A* (Dolgov et al.'s primitives, our grid); the paper's for DNMPC and CNMPC; ours for BVC's deadlock thresholds, CBF's γ \
+         and APF's gains (docs/field-benchmark.md; no tuning protocol has been run yet). A cell is k/N: the runs with outcome `success` and safety \
          `clear` (strict success) among the N seeded instances flown at that n; \"c capped\" counts the runs stopped by the per-run \
          wall cap (they did not succeed and are never dropped); \"—\" marks a size the planner does not fly (cnmpc above n = 8, \
          hybrid_astar on the 3-D random transitions). The make-reproduce subset flies fewer instances than `--full`.\n\n"
@@ -184,8 +182,8 @@ mod tests {
         assert!(t.contains("| orca | 4/4 | 0/4 |"), "a graze is not a strict success: {t}");
         assert!(t.contains("| dnmpc | 3/4 | 2/4 (2 capped) |"), "{t}");
         let s = per_n_sentence(&runs());
-        assert!(s.contains("n = 4: every instance: orca; no run capped"), "{s}");
-        assert!(s.contains("n = 32: no planner succeeds on every instance (best: 2); capped: dnmpc (2 capped)"), "{s}");
+        assert!(s.contains("n = 4: all 4 of 4: orca (too few instances to say every instance); no run capped"), "{s}");
+        assert!(s.contains("n = 32: no planner succeeds on all 4 (best: 2); capped: dnmpc (2 capped)"), "{s}");
         let c = compute_table(&runs());
         assert!(c.contains("| orca | 4.00e-3 | 3.20e-2 |"), "{c}");
     }

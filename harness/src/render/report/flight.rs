@@ -21,17 +21,50 @@ pub fn verdict(name: &str, t: &SummaryTable, dir: &Path) -> Option<Verdict> {
     }
 }
 
-/// The Parquet tables a section of these experiments reads beside summary.csv (the report
-/// keeps the previous text of a section whose table is absent).
+/// The small table Table 3 is read from, committed beside summary.csv so that every verdict
+/// of REPORT is computable from committed files (steps.parquet is not committed).
+pub const PER_UAV_TIMES_CSV: &str = "per_uav_times.csv";
+
+/// The tables a section of these experiments reads beside summary.csv (the report keeps the
+/// previous text of a section whose table is absent).
 pub fn tables_read(name: &str) -> &'static [&'static str] {
     match name {
-        "flight_sim" => &["steps.parquet"],
+        "flight_sim" => &[PER_UAV_TIMES_CSV],
         _ => &[],
     }
 }
 
-/// (planner, UAV 1-based, mean, max) of the per-step compute time in ms, from steps.parquet.
+/// Writes `per_uav_times.csv` of `flight_sim` from its steps.parquet where that is present (a
+/// fresh run); a committed tree without Parquet keeps the committed CSV.
+pub fn prepare(name: &str, dir: &Path) -> Result<()> {
+    if name != "flight_sim" || !dir.join("steps.parquet").is_file() {
+        return Ok(());
+    }
+    let mut text = String::from("planner,uav,mean_ms,max_ms\n");
+    for (p, u, mean, max) in per_uav_times_from_steps(dir)? {
+        text += &format!("{p},{u},{mean:.6},{max:.6}\n");
+    }
+    crate::results::output::write_file(&dir.join(PER_UAV_TIMES_CSV), text.as_bytes())
+}
+
+/// (planner, UAV 1-based, mean, max) of the per-step compute time in ms, from the committed
+/// `per_uav_times.csv`.
 fn per_uav_times(dir: &Path) -> Result<Vec<(String, i64, f64, f64)>> {
+    let path = dir.join(PER_UAV_TIMES_CSV);
+    let text = std::fs::read_to_string(&path).map_err(Error::io(format!("reading {}", path.display())))?;
+    let bad = |k: usize, what: &str| Error::Run(format!("{}: line {}: expected {what}", path.display(), k + 1));
+    let mut out = Vec::new();
+    for (k, line) in text.lines().enumerate().skip(1) {
+        let f: Vec<&str> = line.split(',').collect();
+        let [p, u, mean, max] = f[..] else { return Err(bad(k, "planner,uav,mean_ms,max_ms")) };
+        let num = |s: &str, what: &str| s.parse::<f64>().map_err(|_| bad(k, what));
+        out.push((p.to_string(), u.parse::<i64>().map_err(|_| bad(k, "an integer uav"))?, num(mean, "a number mean_ms")?, num(max, "a number max_ms")?));
+    }
+    Ok(out)
+}
+
+/// The same from steps.parquet (every step's compute time).
+fn per_uav_times_from_steps(dir: &Path) -> Result<Vec<(String, i64, f64, f64)>> {
     let path = dir.join("steps.parquet");
     let file = std::fs::File::open(&path).map_err(Error::io(format!("reading {}", path.display())))?;
     let df = ParquetReader::new(file).finish().map_err(|e| Error::Run(format!("reading {}: {e}", path.display())))?;
@@ -109,7 +142,7 @@ fn flight_sim(t: &SummaryTable, dir: &Path) -> Verdict {
             note(format!("The native solver's largest single-step time: {native_max:.2} ms.")),
             holds(reached.iter().all(|r| r == "true"), |y| format!("Every flight on the quadrotor plant reaches all targets: {}.", y)),
             separation_claim(t, "Inter-UAV separation on every flight"),
-            obstacle_claim(t, "Every obstacle's safety radius kept on every flight", "a soft penalty grazes it, as in simulation"),
+            obstacle_claim(t, "Every obstacle's safety radius kept on every flight", "a soft penalty lets UAVs inside it, as in simulation"),
         ],
         ..Verdict::default()
     }

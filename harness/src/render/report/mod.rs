@@ -10,9 +10,11 @@
 //! stand apart. docs/reading-the-report.md explains how to read it.
 //!
 //! The Parquet tables of a results folder are not committed (`.gitignore`): a fresh clone has
-//! the CSVs, figures and manifests only. Verdicts are computed from those. A section that reads
-//! a Parquet table ([`flight::tables_read`]) and finds it absent keeps its text from the
-//! previous REPORT.md, marked as kept, rather than lose its verdict.
+//! the CSVs, figures and manifests only. Verdicts are computed from those: a section that needs
+//! more than summary.csv reads a small committed table written from the Parquet tables when
+//! they are there (Table 3's `per_uav_times.csv`, [`flight::prepare`]). A section that finds
+//! its table absent ([`flight::tables_read`]) keeps its text from the previous REPORT.md,
+//! marked as kept, rather than lose its verdict.
 
 pub mod claims;
 pub mod data;
@@ -195,10 +197,11 @@ pub fn write_report(experiments_dir: &Path, results_dir: &Path) -> Result<Writte
                 continue;
             }
         };
+        flight::prepare(&e.name, &dir)?;
         let absent: Vec<&str> = flight::tables_read(&e.name).iter().copied().filter(|f| !dir.join(f).is_file()).collect();
         if !absent.is_empty() {
             let why = format!(
-                "this section reads {} of `{}`, which this results folder lacks (Parquet tables are not committed); \
+                "this section reads {} of `{}`, which this results folder lacks; \
                  `swarmbench run {}` writes it",
                 absent.join(", "),
                 e.name,

@@ -69,13 +69,15 @@ pub fn table(sections: &[(&str, Option<&Verdict>)], family: &[(String, FamilyCla
         "## Paper claims\n\nEach checkable claim of the paper once: its verdict on the paper's own layout (the single flight) and across \
          the family experiments that fly it on many layouts (\"holds on k of n\"; a census of all layouts gives the exact share, a sample \
          its Wilson 95 % interval; a comparison of two planners reads first the layouts where both arrived). Links go to the sections.\n\n\
-         | claim | on the paper's layout | across the family |\n|---|---|---|\n",
+         The provenance column says whose words a row is: the paper's claim (its figure or table), or our reading of it where the \
+         paper gives no threshold or we add one (\"ours\" in the claim).\n\n\
+         | claim | whose words | on the paper's layout | across the family |\n|---|---|---|---|\n",
     );
     for name in PAPER {
         let v = match sections.iter().find(|(n, _)| n == name) {
             Some((_, Some(v))) => v,
             Some((_, None)) => {
-                out += &format!("| {}: no verdict computed (see its section) | – | – |\n", link(name));
+                out += &format!("| {}: no verdict computed (see its section) | – | – | – |\n", link(name));
                 continue;
             }
             None => continue,
@@ -90,10 +92,30 @@ pub fn table(sections: &[(&str, Option<&Verdict>)], family: &[(String, FamilyCla
             } else {
                 fam.iter().map(|(e, verdict)| format!("{}: {verdict}", link(e))).collect::<Vec<_>>().join("; ")
             };
-            out += &format!("| {} | {} ({}) | {} |\n", escape(statement(&c.text)), word(&c.text, c.holds), link(name), escape(&across));
+            out += &format!(
+                "| {} | {} | {} ({}) | {} |\n",
+                escape(statement(&c.text)),
+                escape(&provenance(&v.paper, &c.text)),
+                word(&c.text, c.holds),
+                link(name),
+                escape(&across)
+            );
         }
     }
     out + "\n"
+}
+
+/// Whose words a claim is: "the paper's (Fig. 8)", or "ours, reading Fig. 8" for a claim that
+/// says it is ours; the source is what the section's paper text names before its first colon.
+fn provenance(paper: &str, claim: &str) -> String {
+    let source = paper.split(':').next().filter(|s| s.len() <= 24 && !s.is_empty()).unwrap_or("the paper's text");
+    if paper.starts_with("Beyond the paper") || paper.starts_with("(beyond the paper") {
+        "ours (beyond the paper)".into()
+    } else if claim.contains("(ours") {
+        format!("ours, reading {source}")
+    } else {
+        format!("the paper's ({source})")
+    }
 }
 
 /// A table cell's text with its pipes escaped.
@@ -109,10 +131,12 @@ mod tests {
     #[test]
     fn each_claim_once_with_both_verdicts_and_links() {
         let v = Verdict {
+            paper: "Fig. 8: the claims.".into(),
             claims: vec![
                 holds(true, |y| format!("Inter-UAV separation ≥ ξ_pr: {y} (min 0.5447 m).")),
                 note("RMS formation errors: 0.2.".into()),
                 holds(false, |y| format!("Cost within 10 %: {y}.")),
+                holds(true, |y| format!("Within 2× (ours, a looser reading): {y}.")),
             ],
             ..Verdict::default()
         };
@@ -121,11 +145,12 @@ mod tests {
             FamilyClaim { base: "paper_3uav", index: 0, verdict: "holds on 41 of 48 layouts (85.42 %, census)".into() },
         )];
         let t = table(&[("paper_3uav", Some(&v)), ("table2", None)], &family);
-        assert!(t.contains("| [table2](#table2): no verdict computed (see its section) | – | – |"), "{t}");
+        assert!(t.contains("| [table2](#table2): no verdict computed (see its section) | – | – | – |"), "{t}");
         assert!(t.contains(
-            "| Inter-UAV separation ≥ ξ_pr | yes ([paper_3uav](#paper_3uav)) | [family_paper_layouts](#family_paper_layouts): holds on 41 of 48 layouts (85.42 %, census) |"
+            "| Inter-UAV separation ≥ ξ_pr | the paper's (Fig. 8) | yes ([paper_3uav](#paper_3uav)) | [family_paper_layouts](#family_paper_layouts): holds on 41 of 48 layouts (85.42 %, census) |"
         ), "{t}");
-        assert!(t.contains("| Cost within 10 % | no ([paper_3uav](#paper_3uav)) | – (no family experiment) |"), "{t}");
+        assert!(t.contains("| Cost within 10 % | the paper's (Fig. 8) | no ([paper_3uav](#paper_3uav)) | – (no family experiment) |"), "{t}");
+        assert!(t.contains("| Within 2× (ours, a looser reading) | ours, reading Fig. 8 | yes"), "{t}");
         assert!(!t.contains("RMS formation"), "a note is not a claim: {t}");
         assert_eq!(t.matches("Inter-UAV separation").count(), 1, "each claim once");
         let line = with_family_link("paper_3uav", 0, &v.claims[0].text, &family);
