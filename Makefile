@@ -41,7 +41,7 @@ build: deps
 # FULL_ONLY: experiments too long for make reproduce's 15-minute budget on two cores (each
 # takes minutes on its own); only reproduce-full runs them. Their committed results are kept,
 # and the report that make reproduce writes reads them as they are (docs/experiments.md).
-FULL_ONLY := flight_sim_sensitivity model_mismatch scaling scaling_large
+FULL_ONLY := family_table2_ipopt flight_sim_sensitivity model_mismatch scaling scaling_large
 REPRODUCE_EXPERIMENTS := $(filter-out $(FULL_ONLY:%=experiments/%.toml),$(EXPERIMENTS))
 RESULTS ?= results
 reproduce: build

@@ -91,7 +91,15 @@ pub fn write(
     };
     let mut out = mismatch_figure(dir, exp, scenarios, runs)?;
     if summaries.iter().any(|s| s.n_uavs != summaries[0].n_uavs) {
-        return scaling(dir, exp, summaries);
+        // A sweep over swarm sizes; its first scenario's flight figures too where that swarm
+        // is small enough to draw whole (five_uav_line's Fig. 15 beside its 3-UAV case).
+        let mut out = scaling(dir, exp, summaries)?;
+        if let Some(first) = scenarios.first().filter(|s| s.n_uavs() <= crate::render::figures::budget::MAX_UAV_SERIES) {
+            let own = &runs[..scenarios.iter().take_while(|s| s.name == first.name).count()];
+            out.extend(write_run_figures(dir, first, own)?);
+            out.extend(flight_figures(dir, first, own)?);
+        }
+        return Ok(out);
     }
     let column = sweep.column();
     let numeric = identities.iter().all(|id| matches!(&id.sweep, Some((_, Cell::F64(_)))));

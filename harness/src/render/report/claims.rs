@@ -226,15 +226,14 @@ pub fn obstacle_claim(t: &SummaryTable, lead: &str, aside: &str) -> Claim {
 /// of `t`, from their deepest violation (`depth` column) and its duration, deeper than the
 /// tolerance; empty when no run fails or the summary lacks the columns.
 fn who_fails(t: &SummaryTable, depth: &str, duration: &str, tol: f64) -> String {
-    let rows: Vec<(String, f64, f64)> = t
-        .strs(S::PLANNER.name)
-        .into_iter()
-        .zip(t.f64s(depth))
-        .zip(t.f64s(duration))
-        .map(|((p, d), s)| (p, d, s))
-        .collect();
+    let rows: Vec<(String, f64, f64)> =
+        t.strs(S::PLANNER.name).into_iter().zip(t.f64s(depth)).zip(t.f64s(duration)).map(|((p, d), s)| (p, d, s)).collect();
     let who = super::words::failing(&rows, tol);
-    if who.is_empty() { String::new() } else { format!("; not kept by {}", who.join(", ")) }
+    if who.is_empty() {
+        String::new()
+    } else {
+        format!("; not kept by {}", who.join(", "))
+    }
 }
 
 /// The verdict for experiment `name`; `others` gives access to other experiments' summaries.

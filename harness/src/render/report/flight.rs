@@ -58,7 +58,12 @@ fn per_uav_times(dir: &Path) -> Result<Vec<(String, i64, f64, f64)>> {
         let f: Vec<&str> = line.split(',').collect();
         let [p, u, mean, max] = f[..] else { return Err(bad(k, "planner,uav,mean_ms,max_ms")) };
         let num = |s: &str, what: &str| s.parse::<f64>().map_err(|_| bad(k, what));
-        out.push((p.to_string(), u.parse::<i64>().map_err(|_| bad(k, "an integer uav"))?, num(mean, "a number mean_ms")?, num(max, "a number max_ms")?));
+        out.push((
+            p.to_string(),
+            u.parse::<i64>().map_err(|_| bad(k, "an integer uav"))?,
+            num(mean, "a number mean_ms")?,
+            num(max, "a number max_ms")?,
+        ));
     }
     Ok(out)
 }
@@ -142,7 +147,11 @@ fn flight_sim(t: &SummaryTable, dir: &Path) -> Verdict {
             note(format!("The native solver's largest single-step time: {native_max:.2} ms.")),
             holds(reached.iter().all(|r| r == "true"), |y| format!("Every flight on the quadrotor plant reaches all targets: {}.", y)),
             separation_claim(t, "Inter-UAV separation on every flight"),
-            obstacle_claim(t, "Every obstacle's safety radius kept on every flight", "a soft penalty lets UAVs inside it, as in simulation"),
+            obstacle_claim(
+                t,
+                "Every obstacle's safety radius kept on every flight",
+                "a soft penalty lets UAVs inside it, as in simulation",
+            ),
         ],
         ..Verdict::default()
     }

@@ -149,7 +149,10 @@ mod tests {
         assert!(t.contains(
             "| Inter-UAV separation ≥ ξ_pr | the paper's (Fig. 8) | yes ([paper_3uav](#paper_3uav)) | [family_paper_layouts](#family_paper_layouts): holds on 41 of 48 layouts (85.42 %, census) |"
         ), "{t}");
-        assert!(t.contains("| Cost within 10 % | the paper's (Fig. 8) | no ([paper_3uav](#paper_3uav)) | – (no family experiment) |"), "{t}");
+        assert!(
+            t.contains("| Cost within 10 % | the paper's (Fig. 8) | no ([paper_3uav](#paper_3uav)) | – (no family experiment) |"),
+            "{t}"
+        );
         assert!(t.contains("| Within 2× (ours, a looser reading) | ours, reading Fig. 8 | yes"), "{t}");
         assert!(!t.contains("RMS formation"), "a note is not a claim: {t}");
         assert_eq!(t.matches("Inter-UAV separation").count(), 1, "each claim once");

@@ -38,7 +38,7 @@ pub fn words(column: &str) -> &str {
 /// A safety limit's violation in words: "clear", "a graze of 0.4 mm" (within the tolerance
 /// `tol_m`) or "an intrusion of 23.0 mm for 7.6 s" (deeper).
 pub fn violation(depth_m: f64, duration_s: f64, tol_m: f64) -> String {
-    if !(depth_m > 0.0) {
+    if depth_m.is_nan() || depth_m <= 0.0 {
         "clear".into()
     } else if depth_m <= tol_m {
         format!("a graze of {:.1} mm", 1e3 * depth_m)
