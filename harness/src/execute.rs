@@ -256,7 +256,8 @@ pub fn execute(exp: &Experiment, opts: &ExecuteOptions) -> Result<Outcome> {
     };
     // Parallel runs go one per CPU, each pinned to its own (crate::platform::cpu_pinning): the timing
     // columns of two runs never come from one time-sliced core.
-    let pool = if exp.parallel && selected.len() > 1 {
+    // The timing mode flies on its own single pinned worker instead.
+    let pool = if exp.timing.is_none() && exp.parallel && selected.len() > 1 {
         crate::platform::cpu_pinning::pinned_pool(opts.jobs).map_err(Error::io("starting the pinned run workers".to_string()))?
     } else {
         None

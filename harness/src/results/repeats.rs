@@ -66,7 +66,12 @@ pub fn differing_flight(label: &str, first: &Summary, other: &Summary, repeat: u
 /// The run's summary over its repeats (each a flight identical but for its clocks): every
 /// clock column is the median over the repeats, every other column repeat 0's.
 pub fn merged(repeats: &[Summary], seed: u64) -> (Summary, RepeatTiming) {
-    let med = |f: fn(&Summary) -> f64| Spread::of(&repeats.iter().map(f).collect::<Vec<_>>(), seed).median;
+    // The other clocks need their median only, not its bootstrap interval.
+    let med = |f: fn(&Summary) -> f64| {
+        let mut v: Vec<f64> = repeats.iter().map(f).filter(|v| v.is_finite()).collect();
+        v.sort_by(f64::total_cmp);
+        sim::descriptive::median(&v)
+    };
     let wall = Spread::of(&repeats.iter().map(|s| s.compute_per_replan_mean_s).collect::<Vec<_>>(), seed);
     let cpu = Spread::of(&repeats.iter().map(|s| s.compute_per_replan_cpu_mean_s).collect::<Vec<_>>(), seed);
     let s = Summary {
