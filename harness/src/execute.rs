@@ -106,7 +106,7 @@ impl Observer for InstanceDump {
         if !step.is_multiple_of(self.every) {
             return Ok(());
         }
-        std::fs::create_dir_all(&self.dir).map_err(sim::Error::io(format!("creating {}", self.dir.display())))?;
+        crate::results::open_staging::create_dir_all(&self.dir).map_err(sim::Error::io(format!("creating {}", self.dir.display())))?;
         for (i, inst) in planner.last_instances().iter().enumerate() {
             let path = self.dir.join(format!("step{step:05}_uav{i}.json"));
             let text = serde_json::to_string_pretty(inst).map_err(|e| sim::Error::Run(e.to_string()))?;

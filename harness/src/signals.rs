@@ -51,7 +51,7 @@ fn stop(sig: libc::c_int) -> ! {
         format!("swarmbench: {name}: stopping the external planners and removing the staging folders\n").as_bytes(),
     );
     sim::external::process::kill_all();
-    crate::results::staging::abandon_all();
+    crate::results::open_staging::abandon_all();
     // SAFETY: _exit ends the process without running destructors or atexit handlers while
     // other threads may still be running.
     unsafe { libc::_exit(128 + sig) }

@@ -7,6 +7,7 @@ pub mod entry;
 pub mod lock;
 pub mod manifest;
 pub mod merge;
+pub mod open_staging;
 pub mod output;
 pub mod paths;
 pub mod repeats;

@@ -19,7 +19,7 @@ use std::path::{Path, PathBuf};
 /// Writes `bytes` to a new file `path` (inside a staging folder) and flushes it to disk.
 pub fn write_file(path: &Path, bytes: &[u8]) -> Result<()> {
     if let Some(dir) = path.parent().filter(|d| !d.as_os_str().is_empty() && !d.exists()) {
-        std::fs::create_dir_all(dir).map_err(Error::io(format!("creating {}", dir.display())))?;
+        crate::results::open_staging::create_dir_all(dir).map_err(Error::io(format!("creating {}", dir.display())))?;
         crate::platform::fault::op(&format_args!("mkdir {}", dir.display()));
     }
     let mut f = std::fs::File::create(path).map_err(Error::io(format!("creating {}", path.display())))?;
@@ -38,7 +38,7 @@ pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<()> {
         return Err(Error::Run(format!("{} exists and is not a regular file; not replacing it", path.display())));
     }
     let dir = path.parent().filter(|d| !d.as_os_str().is_empty()).unwrap_or(Path::new("."));
-    std::fs::create_dir_all(dir).map_err(Error::io(format!("creating {}", dir.display())))?;
+    crate::results::open_staging::create_dir_all(dir).map_err(Error::io(format!("creating {}", dir.display())))?;
     let mut tmp = tempfile::NamedTempFile::new_in(dir).map_err(Error::io(format!("creating a file in {}", dir.display())))?;
     crate::platform::fault::op(&format_args!("create {}", tmp.path().display()));
     tmp.write_all(bytes).map_err(Error::io(format!("writing {}", path.display())))?;

@@ -28,27 +28,9 @@ use crate::error::{Error, Result};
 use crate::platform::fault::{self, SwapFallback};
 use crate::results::lock::{self, FolderLock, Mode};
 use crate::results::manifest::{list_files, verify_results};
+use crate::results::open_staging::active;
 use crate::results::shard::Shard;
 use std::path::{Path, PathBuf};
-use std::sync::{Mutex, MutexGuard};
-
-/// This process's staging folders that are neither committed nor removed: what a stop signal
-/// removes ([`abandon_all`]). A commit holds the lock through its swap.
-static ACTIVE: Mutex<Vec<PathBuf>> = Mutex::new(Vec::new());
-
-fn active() -> MutexGuard<'static, Vec<PathBuf>> {
-    ACTIVE.lock().unwrap_or_else(|e| e.into_inner())
-}
-
-/// Removes every uncommitted staging folder, after waiting for a swap in progress to end, and
-/// keeps every later commit from starting: the process is about to exit on a signal.
-pub fn abandon_all() {
-    let mut a = active();
-    for d in a.drain(..) {
-        let _ = std::fs::remove_dir_all(&d);
-    }
-    std::mem::forget(a);
-}
 
 /// A staging folder for one results folder, with the locks that guard it.
 #[derive(Debug)]

@@ -235,7 +235,8 @@ impl RunSteps {
 
     fn write_part(&mut self) -> Result<()> {
         let mut df = self.columns.take_frame()?;
-        std::fs::create_dir_all(&self.parts_dir).map_err(Error::io(format!("creating {}", self.parts_dir.display())))?;
+        crate::results::open_staging::create_dir_all(&self.parts_dir)
+            .map_err(Error::io(format!("creating {}", self.parts_dir.display())))?;
         let path = self.parts_dir.join(format!("run{:06}_{:05}.parquet", self.run, self.parts.len()));
         let file = File::create(&path).map_err(Error::io(format!("creating {}", path.display())))?;
         // A part is read back once, by [`assemble`]: fast compression, not small files.

@@ -38,7 +38,7 @@ pub fn both(stem: &Path, size: Size, fig: &impl Figure) -> Result<Vec<PathBuf>> 
     let png = stem.with_extension("png");
     let svg = stem.with_extension("svg");
     let dir = png.parent().filter(|d| !d.as_os_str().is_empty()).unwrap_or(Path::new("."));
-    std::fs::create_dir_all(dir).map_err(Error::io(format!("creating {}", dir.display())))?;
+    crate::results::open_staging::create_dir_all(dir).map_err(Error::io(format!("creating {}", dir.display())))?;
 
     // SVG: rendered into a string, then written atomically.
     let mut text = String::new();
