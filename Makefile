@@ -15,7 +15,7 @@ APT_PACKAGES := coinor-libipopt1v5 python3
 SUDO := $(shell [ "$$(id -u)" -eq 0 ] || echo sudo)
 EXPERIMENTS := $(sort $(wildcard experiments/*.toml))
 
-.PHONY: reproduce reproduce-full test deps build bench clean-results lint test-no-ipopt solver-instances bench-peers
+.PHONY: reproduce reproduce-full test deps build bench clean-results lint fmt-check test-no-ipopt solver-instances bench-peers
 
 deps:
 	@command -v $(CARGO) >/dev/null || { echo "cargo not found: install Rust (https://rustup.rs)"; exit 1; }
@@ -59,8 +59,10 @@ reproduce-full: build
 test: deps
 	$(WORKSPACE_BUILD)
 
-lint:
+fmt-check:
 	$(CARGO) fmt --all -- --check
+
+lint: fmt-check
 	$(CARGO) clippy $(RELEASE) --workspace --all-targets -- -D warnings
 
 test-no-ipopt:

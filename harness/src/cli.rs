@@ -234,14 +234,15 @@ fn dispatch(cmd: Command) -> Result<()> {
             text += &crate::experiment::locate::wrote_results(&opts.out.join(&exp.name), replaced);
             println(&text)?;
             let runs = crate::execute::selected_runs(&exp, opts.shard.as_ref());
-            // A run stopped by the experiment's own wall cap is a result of the benchmark's
-            // design (shown as capped in every table), not an error of the run.
+            // A run stopped by the experiment's compute safety net is a result of the benchmark's
+            // design (not completed in every table), not an error of the run.
             let stopped: Vec<_> = runs.iter().zip(&summaries).filter(|(_, s)| !s.failure.is_empty()).collect();
+            let not_completed = |s: &sim::metrics::Summary| sim::compute_limit::is_not_completed(&s.failure);
             for (k, s) in &stopped {
-                let what = if sim::wall_cap::is_capped(&s.failure) { "was capped" } else { "failed" };
+                let what = if not_completed(s) { "was not completed" } else { "failed" };
                 eprintln!("run {k} ({}) {what} after {} steps: {}", s.planner, s.steps, s.failure);
             }
-            let failed: Vec<_> = stopped.iter().filter(|(_, s)| !sim::wall_cap::is_capped(&s.failure)).collect();
+            let failed: Vec<_> = stopped.iter().filter(|(_, s)| !not_completed(s)).collect();
             if !failed.is_empty() {
                 return Err(Error::Run(format!(
                     "{} of {} runs failed (recorded in the results with their rows so far)",

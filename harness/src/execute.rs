@@ -177,7 +177,7 @@ fn run_one(
         seed: spec.seed,
         comm: spec.comm,
         record_predictions: exp.record_predictions,
-        max_wall_s: exp.max_run_wall_s,
+        max_planner_cpu_s: exp.max_planner_cpu_s,
         keep: keep(n, exp.export_trajectories),
     };
     let identity = crate::results::rows::step_identity(&spec.label, k, spec.sweep.clone(), spec.seed, spec.family.as_ref());

@@ -12,6 +12,7 @@ pub mod arrival;
 pub mod cell;
 pub mod comm;
 pub mod compute;
+pub mod compute_limit;
 pub mod deadlock;
 pub mod descriptive;
 pub mod error;
@@ -33,6 +34,5 @@ pub mod scenarios;
 #[cfg(test)]
 mod synthetic;
 pub mod tracking;
-pub mod wall_cap;
 
 pub use error::{Error, Result};

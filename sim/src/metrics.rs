@@ -24,7 +24,7 @@ pub struct Summary {
     pub n_uavs: usize,
     pub seed: u64,
     pub reached: bool,
-    /// collision, intrusion, solver_failure, deadlock, timeout or success ([`crate::outcome`]).
+    /// collision, intrusion, solver_failure, not_completed, deadlock, timeout or success ([`crate::outcome`]).
     pub outcome: Outcome,
     /// Start of the stall that ended the run ([`crate::deadlock`]); the column holds NaN for
     /// `None`.
@@ -298,7 +298,8 @@ impl<'s> RunTally<'s> {
         let outcome = classify(&OutcomeFacts {
             reached: run.reached,
             safety,
-            stopped_early: run.failure.is_some(),
+            stopped_early: run.failure.as_deref().is_some_and(|f| !crate::compute_limit::is_not_completed(f)),
+            not_completed: run.failure.as_deref().is_some_and(crate::compute_limit::is_not_completed),
             unusable_steps: self.unusable_steps,
             deadlocked: deadlock.is_some(),
         });

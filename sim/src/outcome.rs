@@ -1,5 +1,5 @@
 //! The outcome of a run (the `outcome` column): one of `collision`, `intrusion`,
-//! `solver_failure`, `deadlock`, `timeout`, `success`, so that rates over many runs can be
+//! `solver_failure`, `not_completed`, `deadlock`, `timeout`, `success`, so that rates over many runs can be
 //! counted and compared (`harness::results::stats`). The other summary columns keep the
 //! details: `safety` and the margins, depths and durations of [`crate::safety`], `reached`,
 //! `deadlock_time_s`, `solver_failures`, `failure`.
@@ -21,10 +21,14 @@
 //!    because a run that needed its backup did not show the planner's own behaviour, whether
 //!    or not it then arrived; one such step is enough, because a share threshold would be a
 //!    free parameter without a source.
-//! 4. `deadlock` — the targets were not reached and the swarm was at rest short of them until
+//! 4. `not_completed` — the harness's safety net stopped the run: the planner's CPU time passed
+//!    the experiment's `max_planner_cpu_s` ([`crate::compute_limit`]). No verdict on the
+//!    planner: it is neither a failure nor a success, and tables count it on its own. After
+//!    the three above because what was observed before the stop stands.
+//! 5. `deadlock` — the targets were not reached and the swarm was at rest short of them until
 //!    the end ([`crate::deadlock`]). Before `timeout`: it says why the time ran out.
-//! 5. `timeout` — not every UAV was within `tolerance_m` of its target before `time_cap_s`.
-//! 6. `success` — otherwise: targets reached, no contact, no intrusion, every step planned by
+//! 6. `timeout` — not every UAV was within `tolerance_m` of its target before `time_cap_s`.
+//! 7. `success` — otherwise: targets reached, no contact, no intrusion, every step planned by
 //!    the planner.
 
 use crate::safety::Safety;
@@ -39,16 +43,31 @@ pub enum Outcome {
     Timeout,
     Deadlock,
     SolverFailure,
+    NotCompleted,
 }
 
 impl Outcome {
     /// Every outcome, in the order the rate tables list them.
-    pub const ALL: [Outcome; 6] =
-        [Outcome::Success, Outcome::Collision, Outcome::Intrusion, Outcome::Timeout, Outcome::Deadlock, Outcome::SolverFailure];
+    pub const ALL: [Outcome; 7] = [
+        Outcome::Success,
+        Outcome::Collision,
+        Outcome::Intrusion,
+        Outcome::Timeout,
+        Outcome::Deadlock,
+        Outcome::SolverFailure,
+        Outcome::NotCompleted,
+    ];
 
     /// Every outcome in the order [`classify`] checks them, the first that holds winning.
-    pub const PRECEDENCE: [Outcome; 6] =
-        [Outcome::Collision, Outcome::Intrusion, Outcome::SolverFailure, Outcome::Deadlock, Outcome::Timeout, Outcome::Success];
+    pub const PRECEDENCE: [Outcome; 7] = [
+        Outcome::Collision,
+        Outcome::Intrusion,
+        Outcome::SolverFailure,
+        Outcome::NotCompleted,
+        Outcome::Deadlock,
+        Outcome::Timeout,
+        Outcome::Success,
+    ];
 
     /// The value written in the `outcome` column.
     pub fn as_str(self) -> &'static str {
@@ -59,6 +78,7 @@ impl Outcome {
             Self::Timeout => "timeout",
             Self::Deadlock => "deadlock",
             Self::SolverFailure => "solver_failure",
+            Self::NotCompleted => "not_completed",
         }
     }
 
@@ -92,6 +112,8 @@ pub struct OutcomeFacts {
     pub safety: Safety,
     /// Whether the run stopped early on a planner error.
     pub stopped_early: bool,
+    /// Whether the compute safety net stopped the run ([`crate::compute_limit`]).
+    pub not_completed: bool,
     /// UAV-steps whose status is [`is_unusable_plan`].
     pub unusable_steps: usize,
     /// Whether the run is deadlocked ([`crate::deadlock`]).
@@ -104,6 +126,7 @@ pub fn classify(f: &OutcomeFacts) -> Outcome {
         Safety::Contact => Outcome::Collision,
         Safety::Intrusion => Outcome::Intrusion,
         Safety::Clear | Safety::Graze if f.stopped_early || f.unusable_steps > 0 => Outcome::SolverFailure,
+        Safety::Clear | Safety::Graze if f.not_completed => Outcome::NotCompleted,
         Safety::Clear | Safety::Graze if !f.reached && f.deadlocked => Outcome::Deadlock,
         Safety::Clear | Safety::Graze if !f.reached => Outcome::Timeout,
         Safety::Clear | Safety::Graze => Outcome::Success,
@@ -115,7 +138,14 @@ mod tests {
     use super::*;
 
     fn ok() -> OutcomeFacts {
-        OutcomeFacts { reached: true, safety: Safety::Clear, stopped_early: false, unusable_steps: 0, deadlocked: false }
+        OutcomeFacts {
+            reached: true,
+            safety: Safety::Clear,
+            stopped_early: false,
+            not_completed: false,
+            unusable_steps: 0,
+            deadlocked: false,
+        }
     }
 
     #[test]
@@ -128,14 +158,27 @@ mod tests {
         assert_eq!(classify(&OutcomeFacts { reached: false, deadlocked: true, ..ok() }), Outcome::Deadlock);
         assert_eq!(classify(&OutcomeFacts { unusable_steps: 1, ..ok() }), Outcome::SolverFailure);
         assert_eq!(classify(&OutcomeFacts { stopped_early: true, reached: false, ..ok() }), Outcome::SolverFailure);
+        let stopped = OutcomeFacts { not_completed: true, reached: false, ..ok() };
+        assert_eq!(classify(&stopped), Outcome::NotCompleted);
+        // What was observed before the safety net stopped the run stands.
+        assert_eq!(classify(&OutcomeFacts { unusable_steps: 1, ..stopped }), Outcome::SolverFailure);
+        assert_eq!(classify(&OutcomeFacts { safety: Safety::Intrusion, ..stopped }), Outcome::Intrusion);
+        assert_eq!(classify(&OutcomeFacts { safety: Safety::Graze, deadlocked: true, ..stopped }), Outcome::NotCompleted);
         // Precedence: collision > intrusion > solver_failure > deadlock > timeout > success.
-        let all_bad = OutcomeFacts { reached: false, safety: Safety::Contact, stopped_early: true, unusable_steps: 3, deadlocked: true };
+        let all_bad = OutcomeFacts {
+            reached: false,
+            safety: Safety::Contact,
+            stopped_early: true,
+            not_completed: true,
+            unusable_steps: 3,
+            deadlocked: true,
+        };
         assert_eq!(classify(&all_bad), Outcome::Collision);
         assert_eq!(classify(&OutcomeFacts { safety: Safety::Intrusion, ..all_bad }), Outcome::Intrusion);
         assert_eq!(classify(&OutcomeFacts { safety: Safety::Graze, ..all_bad }), Outcome::SolverFailure);
-        let stuck = OutcomeFacts { stopped_early: false, unusable_steps: 0, ..all_bad };
+        let stuck = OutcomeFacts { stopped_early: false, not_completed: false, unusable_steps: 0, ..all_bad };
         assert_eq!(classify(&OutcomeFacts { safety: Safety::Graze, ..stuck }), Outcome::Deadlock);
-        assert_eq!(Outcome::precedence_text(), "collision > intrusion > solver_failure > deadlock > timeout > success");
+        assert_eq!(Outcome::precedence_text(), "collision > intrusion > solver_failure > not_completed > deadlock > timeout > success");
         assert!(Outcome::Success.is_strict_success(Safety::Clear));
         assert!(!Outcome::Success.is_strict_success(Safety::Graze) && !Outcome::Timeout.is_strict_success(Safety::Clear));
     }

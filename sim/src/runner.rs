@@ -25,9 +25,9 @@ pub struct RunOptions {
     /// the records (their minima are always kept). Large swarms turn it off so that the
     /// records, and steps.parquet, stay O(n) per step with a small constant.
     pub record_predictions: bool,
-    /// Stop the run once it has taken this many seconds of wall time ([`crate::wall_cap`]);
-    /// `None`: no limit.
-    pub max_wall_s: Option<f64>,
+    /// Stop the run, as not completed, once the planner's own CPU time over it passes this many
+    /// seconds ([`crate::compute_limit`]); `None`: no limit.
+    pub max_planner_cpu_s: Option<f64>,
     /// Which UAVs' records the [`RunRecord`] keeps; every record goes to the observer's
     /// [`Observer::recorded`] either way.
     pub keep: Keep,
@@ -47,7 +47,7 @@ pub enum Keep {
 
 impl Default for RunOptions {
     fn default() -> Self {
-        Self { seed: 0, comm: CommSpec::default(), record_predictions: true, max_wall_s: None, keep: Keep::All }
+        Self { seed: 0, comm: CommSpec::default(), record_predictions: true, max_planner_cpu_s: None, keep: Keep::All }
     }
 }
 
@@ -112,7 +112,7 @@ pub fn run_with_plant(
     let mut planar_scratch = PlanarScratch::default();
     // Set when the planner cannot go on (an external program failed): the run ends as failed.
     let mut failure = None;
-    let wall_cap = opts.max_wall_s.map(crate::wall_cap::WallCap::start);
+    let mut compute_limit = opts.max_planner_cpu_s.map(crate::compute_limit::ComputeLimit::new);
     let reached = loop {
         let t = step as f64 * dt;
         let truth = plant.true_states().to_vec();
@@ -120,8 +120,8 @@ pub fn run_with_plant(
         if reached || step >= max_steps {
             break reached;
         }
-        // Checked between steps, after the first: a capped run has at least one step of rows.
-        if let Some(why) = wall_cap.filter(|_| step > 0).and_then(|c| c.check(t, step, scenario.termination.time_cap_s)) {
+        // Checked between steps, after the first: a stopped run has at least one step of rows.
+        if let Some(why) = compute_limit.filter(|_| step > 0).and_then(|c| c.check(t, step, scenario.termination.time_cap_s)) {
             failure = Some(why);
             break false;
         }
@@ -137,6 +137,9 @@ pub fn run_with_plant(
             break false;
         }
         check_plans(&plans, n, hz.stages, label)?;
+        if let Some(c) = compute_limit.as_mut() {
+            c.add(crate::compute_limit::step_cpu_s(&plans));
+        }
         if let Some((i, why)) = plans
             .iter()
             .enumerate()

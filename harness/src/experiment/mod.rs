@@ -10,11 +10,10 @@
 //!                                         # steps.parquet (large swarms)
 //! export_trajectories = false             # true: every UAV's planned and flown trajectory
 //!                                         # as CSV and Crazyswarm files in export/
-//! max_run_wall_s = 60.0                   # optional: stop a run after this much wall time
-//!                                         # (sim::wall_cap); it ends as `solver_failure`
-//!                                         # with a `failure` text saying it was capped
-//! full_max_run_wall_s = 600.0             # optional: the limit of the full set (--full),
-//!                                         # where there is time for slow planners
+//! max_planner_cpu_s = 60.0                # optional: stop a run once the planner's own CPU
+//!                                         # time passes this (sim::compute_limit); it ends
+//!                                         # as `not_completed`, no verdict on the planner
+//! full_max_planner_cpu_s = 600.0          # optional: the limit of the full set (--full)
 //!
 //! [timing]                                # optional: the timing mode (timing_mode): every
 //! repeats = 5                             # run flown 5 times, one at a time on one pinned
@@ -83,9 +82,14 @@ struct ExperimentFile {
     #[serde(default)]
     export_trajectories: bool,
     #[serde(default)]
-    max_run_wall_s: Option<f64>,
+    max_planner_cpu_s: Option<f64>,
     #[serde(default)]
-    full_max_run_wall_s: Option<f64>,
+    full_max_planner_cpu_s: Option<f64>,
+    /// Replaced by `max_planner_cpu_s`: read only to say so.
+    #[serde(default)]
+    max_run_wall_s: Option<toml::Value>,
+    #[serde(default)]
+    full_max_run_wall_s: Option<toml::Value>,
     #[serde(default)]
     comm: toml::Table,
     #[serde(default)]
@@ -125,8 +129,9 @@ pub struct Experiment {
     pub record_predictions: bool,
     /// Whether the results get every UAV's trajectories for a flight stack (`export/`).
     pub export_trajectories: bool,
-    /// The per-run wall-clock limit of this size, s ([`sim::wall_cap`]); `None`: none.
-    pub max_run_wall_s: Option<f64>,
+    /// The per-run limit on the planner's CPU time at this size, s ([`sim::compute_limit`]);
+    /// `None`: none.
+    pub max_planner_cpu_s: Option<f64>,
     /// The timing mode (`[timing]`): repeated, interleaved, serial pinned flights.
     pub timing: Option<timing_mode::TimingMode>,
     pub sweep: Option<Sweep>,
@@ -184,8 +189,8 @@ fn parse(file: &Path, size: Size) -> Result<(String, ExperimentFile), InputError
         },
         _ => e,
     })?;
-    if size == Size::Full && raw.full_max_run_wall_s.is_some() {
-        raw.max_run_wall_s = raw.full_max_run_wall_s;
+    if size == Size::Full && raw.full_max_planner_cpu_s.is_some() {
+        raw.max_planner_cpu_s = raw.full_max_planner_cpu_s;
     }
     if size == Size::Full
         && let Some(family) = raw.family.as_mut()
@@ -208,9 +213,21 @@ fn validate_name_and_planners(file: &Path, raw: &ExperimentFile) -> Result<(), I
     if raw.planners.is_empty() {
         return Err(bad(file, "planner", "expected at least one [[planner]]"));
     }
-    for (field, cap) in [("max_run_wall_s", raw.max_run_wall_s), ("full_max_run_wall_s", raw.full_max_run_wall_s)] {
+    for (old, new, set) in [
+        ("max_run_wall_s", "max_planner_cpu_s", raw.max_run_wall_s.is_some()),
+        ("full_max_run_wall_s", "full_max_planner_cpu_s", raw.full_max_run_wall_s.is_some()),
+    ] {
+        if set {
+            let why = format!(
+                "the wall-clock cap is gone: no wall clock decides a run's outcome; use `{new}`, a limit on the planner's own CPU \
+                 time (a run it stops is not completed, never a failure)"
+            );
+            return Err(bad(file, old, why));
+        }
+    }
+    for (field, cap) in [("max_planner_cpu_s", raw.max_planner_cpu_s), ("full_max_planner_cpu_s", raw.full_max_planner_cpu_s)] {
         if let Some(cap) = cap.filter(|c| !(c.is_finite() && *c > 0.0 && *c <= 1e6)) {
-            return Err(bad(file, field, format!("expected a wall time in (0, 1e6] s, got {cap}")));
+            return Err(bad(file, field, format!("expected a CPU time in (0, 1e6] s, got {cap}")));
         }
     }
     Ok(())
@@ -297,7 +314,7 @@ impl Experiment {
             size,
             record_predictions: raw.record_predictions,
             export_trajectories: raw.export_trajectories,
-            max_run_wall_s: raw.max_run_wall_s,
+            max_planner_cpu_s: raw.max_planner_cpu_s,
             timing,
             sweep,
             family,
@@ -379,28 +396,32 @@ mod tests {
     }
 
     #[test]
-    fn the_wall_cap_is_read_per_size_and_a_bad_one_is_named() {
+    fn the_compute_limit_is_read_per_size_and_a_bad_or_retired_one_is_named() {
         let d = tempfile::tempdir().unwrap();
         write(d.path(), "s.toml", SCEN);
         let e = write(
             d.path(),
             "e.toml",
-            "name = \"w\"\nscenario = \"s.toml\"\nmax_run_wall_s = 5.0\nfull_max_run_wall_s = 120.0\n[[planner]]\nkind = \"apf\"\n",
+            "name = \"w\"\nscenario = \"s.toml\"\nmax_planner_cpu_s = 5.0\nfull_max_planner_cpu_s = 120.0\n[[planner]]\nkind = \"apf\"\n",
         );
-        assert_eq!(Experiment::load(&e).unwrap().max_run_wall_s, Some(5.0));
-        assert_eq!(Experiment::load_sized(&e, Size::Full).unwrap().max_run_wall_s, Some(120.0));
-        let only = write(d.path(), "o.toml", "name = \"w\"\nscenario = \"s.toml\"\nmax_run_wall_s = 5.0\n[[planner]]\nkind = \"apf\"\n");
+        assert_eq!(Experiment::load(&e).unwrap().max_planner_cpu_s, Some(5.0));
+        assert_eq!(Experiment::load_sized(&e, Size::Full).unwrap().max_planner_cpu_s, Some(120.0));
+        let only = write(d.path(), "o.toml", "name = \"w\"\nscenario = \"s.toml\"\nmax_planner_cpu_s = 5.0\n[[planner]]\nkind = \"apf\"\n");
         assert_eq!(
-            Experiment::load_sized(&only, Size::Full).unwrap().max_run_wall_s,
+            Experiment::load_sized(&only, Size::Full).unwrap().max_planner_cpu_s,
             Some(5.0),
             "without a full cap the cap holds for both"
         );
-        for (field, v) in [("max_run_wall_s", "0.0"), ("full_max_run_wall_s", "-3.0"), ("max_run_wall_s", "nan")] {
+        for (field, v) in [("max_planner_cpu_s", "0.0"), ("full_max_planner_cpu_s", "-3.0"), ("max_planner_cpu_s", "nan")] {
             let b =
                 write(d.path(), "b.toml", &format!("name = \"w\"\nscenario = \"s.toml\"\n{field} = {v}\n[[planner]]\nkind = \"apf\"\n"));
             let err = Experiment::load(&b).unwrap_err().to_string();
-            assert!(err.contains("b.toml") && err.contains(field) && err.contains("expected a wall time"), "{err}");
+            assert!(err.contains("b.toml") && err.contains(field) && err.contains("expected a CPU time"), "{err}");
         }
+        // The retired wall-clock cap is refused with its replacement named.
+        let old = write(d.path(), "old.toml", "name = \"w\"\nscenario = \"s.toml\"\nmax_run_wall_s = 5.0\n[[planner]]\nkind = \"apf\"\n");
+        let err = Experiment::load(&old).unwrap_err().to_string();
+        assert!(err.contains("old.toml") && err.contains("max_run_wall_s") && err.contains("max_planner_cpu_s"), "{err}");
     }
 
     #[test]

@@ -1,15 +1,15 @@
 //! The figures of the field's benchmark (docs/field-benchmark.md), drawn for every family
 //! experiment swept over the swarm size, one line per planner:
 //!
-//! - `field_success`: the strict success rate ([`super::field_runs`]) against n, with Wilson
-//!   bands; a planner with capped runs says how many in its legend entry.
+//! - `field_success`: the success rate ([`super::field_runs`]) against n, with Wilson bands; a
+//!   planner with runs not completed says how many in its legend entry.
 //! - `field_makespan`: the median makespan of the successful runs against n, bootstrap bands,
 //!   log y.
 //! - `field_compute`: the median over runs of the mean compute per replan of a UAV against n,
-//!   bootstrap bands, log y (capped runs included: they are the slow ones).
+//!   bootstrap bands, log y (runs not completed included: they are the slow ones).
 //! - `field_makespan_profile`: the Dolan–Moré performance profile of the makespan over every
 //!   (n, instance, seed) the experiment flew, a run that did not succeed counting as a failure
-//!   (ratio +∞): the plateau of a planner's profile is its strict success rate.
+//!   (ratio +∞): the plateau of a planner's profile is its success rate.
 //!
 //! The x axis is log scale: the sizes double from one value to the next.
 
@@ -27,11 +27,11 @@ use std::path::{Path, PathBuf};
 /// The x label of every figure.
 const X_LABEL: &str = "number of UAVs n (log scale)";
 
-/// A planner's legend entry: its label, and its capped runs if it has any.
+/// A planner's legend entry: its label, and its runs not completed if it has any.
 fn legend(runs: &[FieldRun], planner: &str) -> String {
-    let capped = runs.iter().filter(|r| r.planner == planner && r.capped).count();
-    if capped > 0 {
-        format!("{planner} (capped: {capped} {})", if capped == 1 { "run" } else { "runs" })
+    let stopped = runs.iter().filter(|r| r.planner == planner && r.not_completed).count();
+    if stopped > 0 {
+        format!("{planner} (not completed: {stopped} {})", if stopped == 1 { "run" } else { "runs" })
     } else {
         planner.to_string()
     }
@@ -67,7 +67,7 @@ fn median_lines(runs: &[FieldRun], metric: fn(&FieldRun) -> f64, settings: &Sett
     })
 }
 
-/// The strict success rate (%) of each planner against n, Wilson bands.
+/// The success rate (%) of each planner against n, Wilson bands.
 fn success_lines(runs: &[FieldRun], settings: &Settings) -> Vec<BandSeries> {
     lines(runs, |here| {
         let k = here.iter().filter(|r| r.success).count();
@@ -105,7 +105,7 @@ pub fn write(dir: &Path, title: &str, rows: &[Row], settings: &Settings) -> Resu
     let runs: Vec<FieldRun> = rows.iter().map(FieldRun::of_row).collect();
     let pct = (100.0 * settings.confidence).round();
     let mut out = Vec::new();
-    let rate = BandPanel { y_label: "strict success rate (%)".into(), y_scale: Scale::Linear, series: success_lines(&runs, settings) };
+    let rate = BandPanel { y_label: "success rate (%)".into(), y_scale: Scale::Linear, series: success_lines(&runs, settings) };
     let makespan = BandPanel {
         y_label: "makespan, successful runs (s, median, log scale)".into(),
         y_scale: Scale::Log,
@@ -117,7 +117,7 @@ pub fn write(dir: &Path, title: &str, rows: &[Row], settings: &Settings) -> Resu
         series: median_lines(&runs, |r| r.compute_per_replan_s, settings),
     };
     for (stem, what, panel) in [
-        ("field_success", format!("strict success rate, Wilson {pct} % bands"), rate),
+        ("field_success", format!("success rate (1 mm safety tolerance), Wilson {pct} % bands"), rate),
         ("field_makespan", format!("makespan, bootstrap {pct} % bands"), makespan),
         ("field_compute", format!("compute per replan, bootstrap {pct} % bands"), compute),
     ] {
@@ -134,17 +134,17 @@ pub fn write(dir: &Path, title: &str, rows: &[Row], settings: &Settings) -> Resu
 
 #[cfg(test)]
 mod tests {
-    use super::super::field_runs::tests::{capped_failure, row};
+    use super::super::field_runs::tests::{not_completed_failure, row};
     use super::*;
 
     #[test]
-    fn four_figures_with_the_capped_runs_in_the_legend_and_failures_outside_the_profile() {
+    fn four_figures_with_the_runs_not_completed_in_the_legend_and_outside_the_profile() {
         let d = tempfile::tempdir().unwrap();
         let mut rows = Vec::new();
         for n in [4, 8] {
             for k in 0..3 {
                 rows.push(row("fast", n, k, "success", "clear", "", 10.0 + k as f64));
-                let slow = if n == 8 { ("solver_failure", capped_failure()) } else { ("success", String::new()) };
+                let slow = if n == 8 { ("not_completed", not_completed_failure()) } else { ("success", String::new()) };
                 rows.push(row("slow", n, k, slow.0, "clear", &slow.1, 20.0));
             }
         }
@@ -152,10 +152,10 @@ mod tests {
         let files = write(d.path(), "t", &rows, &Settings::default()).unwrap();
         assert_eq!(files.len(), 8, "four figures, PNG and SVG: {files:?}");
         let svg = std::fs::read_to_string(d.path().join("field_success.svg")).unwrap();
-        assert!(svg.contains("slow (capped: 3 runs)") && svg.contains("number of UAVs"), "legend and axis");
+        assert!(svg.contains("slow (not completed: 3 runs)") && svg.contains("number of UAVs"), "legend and axis");
         let profile = profile_inputs(&rows.iter().map(FieldRun::of_row).collect::<Vec<_>>());
         assert_eq!(profile[1].label, "slow");
-        assert_eq!(profile[1].values.iter().filter(|v| v.is_none()).count(), 3, "the capped runs are failures");
+        assert_eq!(profile[1].values.iter().filter(|v| v.is_none()).count(), 3, "runs not completed have no makespan");
         assert!(!applies(&rows[..2]), "one swarm size is not a sweep over n");
     }
 }

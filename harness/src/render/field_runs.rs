@@ -4,9 +4,12 @@
 //! a summary row at run time or from a `summary.csv` at report time, so that the figures and
 //! the report cannot disagree.
 //!
-//! A run succeeds here when it is a strict success ([`Outcome::is_strict_success`]): outcome
-//! `success` and graded safety `clear`, not even a graze. A run stopped by the experiment's per-run wall cap
-//! ([`sim::wall_cap`]) is counted as a run that did not succeed and, separately, as capped.
+//! A run succeeds here as it does in the report's claims: outcome `success`, which allows a graze
+//! within the safety tolerance (1 mm unless the scenario says otherwise) and nothing deeper. A
+//! run also counts as arrived without contact when it reached the targets with no bodies
+//! touching (whatever its intrusions). A run stopped by the experiment's compute safety net
+//! ([`sim::compute_limit`]) is not completed: counted on its own, neither a success nor a
+//! failure of the planner, never dropped.
 
 use crate::columns::summary as S;
 use crate::results::stats::groups::{number, text, value};
@@ -25,14 +28,16 @@ pub struct FieldRun {
     /// scenario.
     pub instance: i64,
     pub seed: i64,
-    /// Outcome `success` and safety `clear`.
+    /// Outcome `success` (a graze within the tolerance allowed).
     pub success: bool,
-    /// Stopped by the per-run wall cap.
-    pub capped: bool,
+    /// Reached the targets without contact (safety grade other than `contact`).
+    pub arrived_without_contact: bool,
+    /// Stopped by the compute safety net (outcome `not_completed`).
+    pub not_completed: bool,
     /// Time until the last UAV arrived, s (NaN unless the run succeeded).
     pub makespan_s: f64,
-    /// Mean compute per replan of a UAV, s (every run that has one: capped runs too, they are
-    /// the slow ones).
+    /// Mean compute per replan of a UAV, s (every run that has one: runs not completed too, they
+    /// are the slow ones).
     pub compute_per_replan_s: f64,
 }
 
@@ -41,7 +46,8 @@ impl FieldRun {
     pub fn read(str_of: impl Fn(&str) -> String, num_of: impl Fn(&str) -> f64) -> Self {
         let outcome = Outcome::parse(&str_of(S::OUTCOME.name));
         let safety = Safety::parse(&str_of(S::SAFETY.name));
-        let success = matches!((outcome, safety), (Some(o), Some(g)) if o.is_strict_success(g));
+        let success = outcome == Some(Outcome::Success);
+        let reached = str_of(S::REACHED.name) == "true" || success;
         Self {
             planner: str_of(S::PLANNER.name),
             family: str_of(S::FAMILY.name),
@@ -49,7 +55,8 @@ impl FieldRun {
             instance: num_of(S::INSTANCE.name) as i64,
             seed: num_of(S::SEED.name) as i64,
             success,
-            capped: sim::wall_cap::is_capped(&str_of(S::FAILURE.name)),
+            arrived_without_contact: reached && safety.is_some_and(|g| g != Safety::Contact),
+            not_completed: outcome == Some(Outcome::NotCompleted),
             makespan_s: if success { num_of(S::MAKESPAN_S.name) } else { f64::NAN },
             compute_per_replan_s: num_of(S::COMPUTE_PER_REPLAN_MEAN_S.name),
         }
@@ -67,7 +74,7 @@ impl FieldRun {
 }
 
 /// The text columns [`FieldRun::read`] reads.
-pub const TEXT_COLUMNS: [&str; 5] = [S::PLANNER.name, S::FAMILY.name, S::OUTCOME.name, S::SAFETY.name, S::FAILURE.name];
+pub const TEXT_COLUMNS: [&str; 5] = [S::PLANNER.name, S::FAMILY.name, S::OUTCOME.name, S::SAFETY.name, S::REACHED.name];
 /// The numeric columns [`FieldRun::read`] reads.
 pub const NUMBER_COLUMNS: [&str; 5] =
     [S::N_UAVS.name, S::INSTANCE.name, S::SEED.name, S::MAKESPAN_S.name, S::COMPUTE_PER_REPLAN_MEAN_S.name];
@@ -79,7 +86,8 @@ pub struct FieldCell {
     pub n: usize,
     pub runs: usize,
     pub successes: usize,
-    pub capped: usize,
+    pub arrived_without_contact: usize,
+    pub not_completed: usize,
 }
 
 /// The planners of `runs` in order of first appearance.
@@ -114,19 +122,28 @@ pub fn cell(runs: &[FieldRun], planner: &str, n: usize) -> Option<FieldCell> {
         n,
         runs: here.len(),
         successes: here.iter().filter(|r| r.success).count(),
-        capped: here.iter().filter(|r| r.capped).count(),
+        arrived_without_contact: here.iter().filter(|r| r.arrived_without_contact).count(),
+        not_completed: here.iter().filter(|r| r.not_completed).count(),
     })
 }
 
 impl FieldCell {
-    /// "k/N", with the capped runs named: "k/N (c capped)".
+    /// "k/N", with the runs not completed named: "k/N (c not completed)".
     pub fn text(&self) -> String {
-        let base = format!("{}/{}", self.successes, self.runs);
-        if self.capped > 0 {
-            format!("{base} ({} capped)", self.capped)
-        } else {
-            base
-        }
+        with_not_completed(format!("{}/{}", self.successes, self.runs), self.not_completed)
+    }
+
+    /// "a/N" arrived without contact, with the runs not completed named.
+    pub fn arrived_text(&self) -> String {
+        with_not_completed(format!("{}/{}", self.arrived_without_contact, self.runs), self.not_completed)
+    }
+}
+
+fn with_not_completed(base: String, not_completed: usize) -> String {
+    if not_completed > 0 {
+        format!("{base} ({not_completed} not completed)")
+    } else {
+        base
     }
 }
 
@@ -161,29 +178,33 @@ pub(crate) mod tests {
             (S::OUTCOME.name.into(), Cell::Str(outcome.into())),
             (S::SAFETY.name.into(), Cell::Str(safety.into())),
             (S::FAILURE.name.into(), Cell::Str(failure.into())),
+            (S::REACHED.name.into(), Cell::Str((outcome == "success" || failure == "reached").to_string())),
             (S::MAKESPAN_S.name.into(), Cell::F64(makespan)),
             (S::COMPUTE_PER_REPLAN_MEAN_S.name.into(), Cell::F64(1e-3 * n as f64)),
         ]
     }
 
-    pub fn capped_failure() -> String {
-        sim::wall_cap::capped_text(5.0, 5.1, 3.0, 75, 40.0)
+    pub fn not_completed_failure() -> String {
+        sim::compute_limit::not_completed_text(5.0, 5.1, 3.0, 75, 40.0)
     }
 
     #[test]
-    fn strict_success_needs_a_clear_safety_grade_and_a_capped_run_is_counted_apart() {
+    fn success_allows_a_graze_contact_is_counted_apart_and_a_run_not_completed_is_its_own_count() {
         let rows = [
             row("a", 4, 0, "success", "clear", "", 10.0),
             row("a", 4, 1, "success", "graze", "", 11.0),
-            row("a", 4, 2, "solver_failure", "clear", &capped_failure(), f64::NAN),
+            row("a", 4, 2, "not_completed", "clear", &not_completed_failure(), f64::NAN),
+            row("a", 4, 3, "intrusion", "intrusion", "reached", f64::NAN),
+            row("a", 4, 4, "collision", "contact", "reached", f64::NAN),
             row("a", 8, 0, "timeout", "clear", "", f64::NAN),
         ];
         let runs: Vec<FieldRun> = rows.iter().map(FieldRun::of_row).collect();
-        assert_eq!(runs.iter().map(|r| r.success).collect::<Vec<_>>(), [true, false, false, false]);
-        assert!(runs[1].makespan_s.is_nan(), "a graze is no success: no makespan");
+        assert_eq!(runs.iter().map(|r| r.success).collect::<Vec<_>>(), [true, true, false, false, false, false]);
+        assert_eq!(runs[1].makespan_s, 11.0, "a graze within the tolerance is a success");
         let c = cell(&runs, "a", 4).unwrap();
-        assert_eq!((c.successes, c.runs, c.capped), (1, 3, 1));
-        assert_eq!(c.text(), "1/3 (1 capped)");
+        assert_eq!((c.successes, c.arrived_without_contact, c.not_completed, c.runs), (2, 3, 1, 5));
+        assert_eq!(c.text(), "2/5 (1 not completed)");
+        assert_eq!(c.arrived_text(), "3/5 (1 not completed)");
         assert_eq!(cell(&runs, "a", 8).unwrap().text(), "0/1");
         assert!(cell(&runs, "a", 16).is_none() && cell(&runs, "b", 4).is_none());
         assert_eq!((planners(&runs), sizes(&runs)), (vec!["a".to_string()], vec![4, 8]));

@@ -280,16 +280,31 @@ fn first(t: &SummaryTable, col: &str) -> f64 {
     t.f64s(col).first().copied().unwrap_or(f64::NAN)
 }
 
-/// Which planners of `t` reached and which did not: "of dnmpc, cnmpc; not luis_qp".
-fn reached_words(t: &SummaryTable) -> String {
-    let (planners, reached) = (t.strs(S::PLANNER.name), t.strs(S::REACHED.name));
-    let (yes, no): (Vec<_>, Vec<_>) = planners.iter().zip(&reached).partition(|(_, r)| *r == "true");
-    let names = |v: Vec<(&String, &String)>| v.into_iter().map(|(p, _)| p.as_str()).collect::<Vec<_>>().join(", ");
+/// The labels of the paper's Table 2 planners: DNMPC, CNMPC and the NMPC of [22] (Luis &
+/// Schoellig's stagewise NLP). Its other rows (another DNMPC backend, the QP variants) are ours.
+const TABLE2_PAPER_SET: [&str; 3] = ["dnmpc", "cnmpc", "luis_nlp"];
+
+/// The (planner, reached) rows of `t` whose planner `keep` accepts.
+fn reached_rows(t: &SummaryTable, keep: impl Fn(&str) -> bool) -> Vec<(String, bool)> {
+    t.strs(S::PLANNER.name).into_iter().zip(t.strs(S::REACHED.name)).filter(|(p, _)| keep(p)).map(|(p, r)| (p, r == "true")).collect()
+}
+
+/// Which of `rows` reached and which did not: "all of dnmpc, cnmpc", "dnmpc did; luis_qp did not".
+fn reached_words(rows: &[(String, bool)]) -> String {
+    let (yes, no): (Vec<_>, Vec<_>) = rows.iter().partition(|(_, r)| *r);
+    let names = |v: Vec<&(String, bool)>| v.into_iter().map(|(p, _)| p.as_str()).collect::<Vec<_>>().join(", ");
     match (yes.is_empty(), no.is_empty()) {
         (_, true) => format!("all of {}", names(yes)),
         (true, false) => format!("none of {}", names(no)),
         (false, false) => format!("{} did; {} did not", names(yes), names(no)),
     }
+}
+
+/// "`statement`: yes (all of dnmpc, cnmpc)." over `rows`, measured as the share reaching; no
+/// verdict without a row.
+fn reached_claim(rows: &[(String, bool)], statement: &str, measure: &'static str) -> Claim {
+    let share = rows.iter().filter(|r| r.1).count() as f64 / rows.len() as f64;
+    known(&[share], holds(rows.iter().all(|r| r.1), |y| format!("{statement}: {y} ({}).", reached_words(rows)))).measured(measure, share)
 }
 
 fn all_reached(t: &SummaryTable) -> bool {
@@ -608,8 +623,16 @@ fn table2(t: &SummaryTable) -> Verdict {
                 fmt_num(luis_cost)
             )))
             .measured("luis_nlp cost ÷ the lower of CNMPC, DNMPC", luis_cost / cn_cost.min(dn_cost)),
-            holds(all_reached(t), |y| format!("Every planner reaches the targets: {} ({}).", y, reached_words(t)))
-                .measured("share of planners reaching", t.strs(S::REACHED.name).iter().filter(|r| *r == "true").count() as f64 / t.height().max(1) as f64),
+            reached_claim(
+                &reached_rows(t, |p| TABLE2_PAPER_SET.contains(&p)),
+                "The paper's Table 2 planners reach the targets (DNMPC, CNMPC and NMPC [22] = luis_nlp, those flown)",
+                "share of the paper's planners reaching",
+            ),
+            reached_claim(
+                &reached_rows(t, |_| true),
+                "… and so does every planner flown (ours: the other rows are not in Table 2)",
+                "share of planners reaching",
+            ),
         ],
         ..Verdict::default()
     }

@@ -21,7 +21,7 @@
 use super::claims::{self, note, Claim, FamilyClaim, Pair, Verdict};
 use super::data::{fmt_num, SummaryTable, NO_DATA};
 use super::safety_table;
-use super::words::words;
+use super::words::{signed_rank_words, too_few_pairs, words, PAIRED_READING};
 use crate::columns::summary as S;
 use crate::results::stats::bootstrap::median_interval;
 use crate::results::stats::groups::{groups, number, text, value, Layout, ALL};
@@ -156,7 +156,7 @@ pub fn verdict(name: &str, t: &SummaryTable, design: &Design, sweep_column: Opti
         paper: format!(
             "{runs_text}. {design_text} Each claim of the single flight{} is evaluated on every instance. {}Medians and paired ratios \
              carry seeded percentile-bootstrap {}% intervals ({} resamples); paired tests are Wilcoxon signed-rank; every ratio is the later \
-             planner ÷ the earlier (the reference).",
+             planner ÷ the earlier (the reference). {PAIRED_READING}",
             if bases.is_empty() { String::new() } else { format!(" ({})", bases.iter().map(|b| b.0).collect::<Vec<_>>().join(", ")) },
             if census {
                 String::new()
@@ -302,12 +302,8 @@ fn paired_claim(
         let ratios: Vec<f64> = v.iter().map(|(a, b)| a / b).collect();
         let (m, lo, hi) = median_interval(&ratios, s.bootstrap_resamples, s.confidence, s.bootstrap_seed);
         let d: Vec<f64> = v.iter().map(|(a, b)| a - b).collect();
-        let p = crate::results::stats::wilcoxon::signed_rank(&d).map_or(f64::NAN, |t| t.p_value);
-        (
-            k,
-            v.len(),
-            format!("median {} ÷ {} {} [{}, {}], Wilcoxon p = {}", pair.a, pair.b, fmt_num(m), fmt_num(lo), fmt_num(hi), fmt_num(p)),
-        )
+        let test = signed_rank_words(&d, 1.0 - s.confidence);
+        (k, v.len(), format!("median {} ÷ {} {} [{}, {}], {test}", pair.a, pair.b, fmt_num(m), fmt_num(lo), fmt_num(hi)))
     };
     let (k1, n1, r1) = reading(Reading::BothArrived);
     let (k2, n2, r2) = reading(Reading::All);
@@ -556,7 +552,8 @@ fn distribution_table(t: &SummaryTable, labels: &[String], s: &Settings, census:
     out + &format!(
         "\n(median over the runs [bootstrap interval]{}.)\n\n",
         if census {
-            "; the runs are a census of the family, so the median is exact and the interval describes a wider population of such layouts"
+            "; the runs are a census of the family, so the median is exact: its bracket is no sampling interval but the spread of the \
+             median over resamples of the family's own layouts, how far it rests on a few of them"
         } else {
             ""
         }
@@ -596,7 +593,13 @@ fn paired_table(rows: &[Row], layout: &Layout, labels: &[String], s: &Settings) 
             } else {
                 NO_DATA.into()
             },
-            if n > 0.0 { fmt_num(number(r, paired::WILCOXON_P)) } else { "–".into() },
+            if n <= 0.0 {
+                "–".into()
+            } else if (n as usize) < super::words::fewest_pairs_to_test(1.0 - s.confidence) {
+                too_few_pairs(n as usize, 1.0 - s.confidence)
+            } else {
+                fmt_num(number(r, paired::WILCOXON_P))
+            },
             fmt_num(number(r, paired::A_NOT_ARRIVED)),
             fmt_num(number(r, paired::B_NOT_ARRIVED)),
         );
@@ -636,6 +639,9 @@ cnmpc,paper_layouts,1,false,timeout,60.0,0.71,0.71,0.61,0.48,-0.02,0.21,1.6,1e5\
         // First reading: the one layout where both arrived (CNMPC cheaper there); the timeout
         // enters only the all-runs reading, with its count.
         assert!(cost.contains("on the 1 layouts where both arrived, holds on 1 of 1 (median cnmpc ÷ dnmpc 0.9859"), "{cost}");
+        // One or two pairs cannot reach p < 0.05: no p is quoted.
+        assert!(cost.contains("too few pairs to test (1; p < 0.05 needs 6)") && !cost.contains("Wilcoxon p ="), "{cost}");
+        assert!(v.paper.contains(super::super::words::PAIRED_READING), "{}", v.paper);
         assert!(cost.contains("on all 2 layouts, holds on 2 of 2"), "{cost}");
         assert!(cost.contains("with 1 cnmpc and 0 dnmpc runs that did not arrive"), "{cost}");
         let short = v.family.iter().find(|f| f.base == "table2" && f.index == 0).unwrap();
@@ -664,7 +670,12 @@ cnmpc,paper_layouts,1,false,timeout,60.0,0.71,0.71,0.61,0.48,-0.02,0.21,1.6,1e5\
         );
         assert!(v.paper.contains("a seeded draw from the `paper_layouts` family's 48 members; intervals describe those 48"), "{}", v.paper);
         // paper_3uav's claims read DNMPC's rows only; table2's all planners.
-        assert!(has("[table2] Every planner reaches the targets: holds on 1 of 2 layouts"), "{text:#?}");
+        // The paper's Table 2 set first (here DNMPC and CNMPC), then every planner flown.
+        assert!(has("[table2] The paper's Table 2 planners reach the targets"), "{text:#?}");
+        assert!(
+            has("[table2] … and so does every planner flown (ours: the other rows are not in Table 2): holds on 1 of 2 layouts"),
+            "{text:#?}"
+        );
         // luis_nlp is not in the experiment: its claims have no verdict and are not counted.
         assert!(!has("luis_nlp has the lowest cost"), "{text:#?}");
         // The summary predates the safety margins: no verdict on separation, said so.
@@ -679,6 +690,9 @@ cnmpc,paper_layouts,1,false,timeout,60.0,0.71,0.71,0.61,0.48,-0.02,0.21,1.6,1e5\
         let text = claims_of(&v);
         assert!(text.iter().any(|c| c.contains("All UAVs reach their targets: holds on 2 of 2 layouts (100 %, census)")), "{text:#?}");
         assert!(v.paper.contains("a census, so every share below is exact"), "{}", v.paper);
+        // A census's medians are exact: their bracket is not a sampling interval.
+        assert!(v.comparison.contains("so the median is exact: its bracket is no sampling interval"), "{}", v.comparison);
+        assert!(!v.comparison.contains("wider population"), "{}", v.comparison);
         assert!(v.comparison.contains("| dnmpc | 2 | 2 (100 %) |"), "{}", v.comparison);
         let reach = v.family.iter().find(|f| f.base == "paper_3uav" && f.index == 0).unwrap();
         assert_eq!(reach.verdict, "holds on 2 of 2 layouts (100 %, census)");

@@ -1,8 +1,9 @@
 //! The REPORT section "The field's baselines": the field's benchmark (docs/field-benchmark.md,
 //! the `field_*` experiments) as one success-against-n table per scenario family, every planner
-//! a row and every swarm size a column, each cell "k/N" (strict successes of the instances
-//! flown, [`crate::render::field_runs`]) with the runs stopped by the per-run wall cap counted
-//! in it, and the median compute per replan beside it. A family's experiments (the one of every
+//! a row and every swarm size a column, each cell "k/N" (successes at the report's safety
+//! tolerance among the instances flown, [`crate::render::field_runs`]) with the runs the compute
+//! safety net stopped counted apart as not completed, then the same for "arrived without
+//! contact", and the median compute per replan. A family's experiments (the one of every
 //! planner and the one of cnmpc at small n) are merged: they fly the same instances.
 
 use super::data::SummaryTable;
@@ -36,18 +37,17 @@ fn runs_of(t: &SummaryTable) -> Vec<FieldRun> {
         .collect()
 }
 
-/// The wall caps of `exps`, as a phrase: "20 s per run" or the list when they differ.
-fn caps(exps: &[&Experiment]) -> String {
-    let mut caps: Vec<String> = exps.iter().map(|e| e.max_run_wall_s.map_or("none".into(), |c| format!("{} s", fmt_num(c)))).collect();
-    caps.dedup();
-    if caps.len() == 1 {
-        format!("per-run wall cap (`max_run_wall_s`): {}", caps[0])
+/// The compute limits of `exps`, as a phrase: "per-run compute limit (…): 20 s" or the list
+/// when they differ.
+fn limits(exps: &[&Experiment]) -> String {
+    let of = |e: &Experiment| e.max_planner_cpu_s.map_or("none".into(), |c| format!("{} s", fmt_num(c)));
+    let mut limits: Vec<String> = exps.iter().map(|e| of(e)).collect();
+    limits.dedup();
+    if limits.len() == 1 {
+        format!("per-run limit on the planner's CPU time (`max_planner_cpu_s`): {}", limits[0])
     } else {
-        let each: Vec<String> = exps
-            .iter()
-            .map(|e| format!("`{}` {}", e.name, e.max_run_wall_s.map_or("none".into(), |c| format!("{} s", fmt_num(c)))))
-            .collect();
-        format!("per-run wall caps (`max_run_wall_s`): {}", each.join(", "))
+        let each: Vec<String> = exps.iter().map(|e| format!("`{}` {}", e.name, of(e))).collect();
+        format!("per-run limits on the planner's CPU time (`max_planner_cpu_s`): {}", each.join(", "))
     }
 }
 
@@ -66,9 +66,14 @@ fn table(runs: &[FieldRun], value: impl Fn(&str, usize) -> Option<String>) -> St
     out
 }
 
-/// The success-against-n table of `runs`: "k/N" per cell, capped runs named.
+/// The success-against-n table of `runs`: "k/N" per cell, runs not completed named.
 pub fn success_table(runs: &[FieldRun]) -> String {
     table(runs, |p, n| cell(runs, p, n).map(|c| c.text()))
+}
+
+/// The arrived-without-contact table of `runs`: "a/N" per cell, runs not completed named.
+pub fn arrived_table(runs: &[FieldRun]) -> String {
+    table(runs, |p, n| cell(runs, p, n).map(|c| c.arrived_text()))
 }
 
 /// The median over runs of the mean compute per replan of a UAV, per cell.
@@ -87,12 +92,77 @@ fn per_n_sentence(runs: &[FieldRun]) -> String {
             let cells: Vec<_> = planners(runs).iter().filter_map(|p| cell(runs, p, n)).collect();
             let all: Vec<&str> = cells.iter().filter(|c| c.runs > 0 && c.successes == c.runs).map(|c| c.planner.as_str()).collect();
             let best = cells.iter().map(|c| c.successes).max().unwrap_or(0);
-            let capped: Vec<String> =
-                cells.iter().filter(|c| c.capped > 0).map(|c| format!("{} ({} capped)", c.planner, c.capped)).collect();
+            let stopped: Vec<String> =
+                cells.iter().filter(|c| c.not_completed > 0).map(|c| format!("{} ({})", c.planner, c.not_completed)).collect();
             format!(
                 "n = {n}: {}; {}",
                 super::words::all_instances(&all, best, cells.iter().map(|c| c.runs).max().unwrap_or(0)),
-                if capped.is_empty() { "no run capped".to_string() } else { format!("capped: {}", capped.join(", ")) }
+                if stopped.is_empty() { "every run completed".to_string() } else { format!("not completed: {}", stopped.join(", ")) }
+            )
+        })
+        .collect::<Vec<_>>()
+        .join(". ")
+        + "."
+}
+
+/// One sentence per n ranking the planners by success on the instances every one of them flew:
+/// Cochran's Q over all of them, then exact McNemar tests of every pair, Holm-corrected; a
+/// pair is ranked only where its adjusted p < 0.05. Below the fewest instances at which a
+/// McNemar test can reach p < 0.05, the sentence says so instead of testing.
+fn ranking_sentence(runs: &[FieldRun]) -> String {
+    use crate::results::stats::matched::{cochran_q, holm, mcnemar_exact, mcnemar_fewest_discordant};
+    const ALPHA: f64 = 0.05;
+    let need = mcnemar_fewest_discordant(ALPHA);
+    sizes(runs)
+        .into_iter()
+        .map(|n| {
+            let flew: Vec<String> = planners(runs).into_iter().filter(|p| !at(runs, p, n).is_empty()).collect();
+            let mut keys: Vec<(usize, i64, i64)> = at(runs, &flew[0], n).iter().map(|r| r.key()).collect();
+            keys.retain(|k| flew.iter().all(|p| at(runs, p, n).iter().any(|r| r.key() == *k)));
+            keys.dedup();
+            let success = |p: &str, k: &(usize, i64, i64)| at(runs, p, n).iter().any(|r| r.key() == *k && r.success);
+            if flew.len() < 2 {
+                return format!("n = {n}: one planner, nothing to rank");
+            }
+            if keys.len() < need {
+                return format!(
+                    "n = {n}: too few instances to rank ({} shared by the {} planners; an exact McNemar test needs {need} on which two \
+                     planners disagree to reach p < {ALPHA})",
+                    keys.len(),
+                    flew.len(),
+                );
+            }
+            let rows: Vec<Vec<bool>> = keys.iter().map(|k| flew.iter().map(|p| success(p, k)).collect()).collect();
+            let q = cochran_q(&rows).map_or("Cochran's Q undefined (no instance tells the planners apart)".to_string(), |(q, p)| {
+                format!("Cochran's Q = {}, p = {}", fmt_num(q), fmt_num(p))
+            });
+            let mut pairs = Vec::new();
+            for i in 0..flew.len() {
+                for j in i + 1..flew.len() {
+                    let only_i = rows.iter().filter(|r| r[i] && !r[j]).count();
+                    let only_j = rows.iter().filter(|r| r[j] && !r[i]).count();
+                    pairs.push((i, j, only_i, only_j, mcnemar_exact(only_i, only_j)));
+                }
+            }
+            let adjusted = holm(&pairs.iter().map(|p| p.4).collect::<Vec<_>>());
+            let resolved: Vec<String> = pairs
+                .iter()
+                .zip(&adjusted)
+                .filter(|(_, a)| **a < ALPHA)
+                .map(|(&(i, j, bi, bj, _), a)| {
+                    let (win, lose, w, l) = if bi > bj { (i, j, bi, bj) } else { (j, i, bj, bi) };
+                    format!("{} over {} ({w} vs {l} instances won alone, Holm p = {})", flew[win], flew[lose], fmt_num(*a))
+                })
+                .collect();
+            format!(
+                "n = {n} ({} instances, {} planners): {q}; {}",
+                keys.len(),
+                flew.len(),
+                if resolved.is_empty() {
+                    "no pair of planners resolved after Holm's correction".to_string()
+                } else {
+                    format!("resolved after Holm's correction: {}; every other pair not resolved", resolved.join(", "))
+                }
             )
         })
         .collect::<Vec<_>>()
@@ -104,7 +174,7 @@ fn per_n_sentence(runs: &[FieldRun]) -> String {
 fn family_text(f: &FamilyResults) -> String {
     let names: Vec<String> = f.experiments.iter().map(|(e, _)| format!("`{}`", e.name)).collect();
     let exps: Vec<&Experiment> = f.experiments.iter().map(|(e, _)| *e).collect();
-    let mut out = format!("### {} ({}; {})\n\n", f.kind, names.join(", "), caps(&exps));
+    let mut out = format!("### {} ({}; {})\n\n", f.kind, names.join(", "), limits(&exps));
     let missing: Vec<String> =
         f.experiments.iter().filter(|(_, r)| r.is_none()).map(|(e, _)| format!("`swarmbench run {}`", e.file.display())).collect();
     if !missing.is_empty() {
@@ -116,10 +186,12 @@ fn family_text(f: &FamilyResults) -> String {
     }
     let instances = sizes(&runs).into_iter().map(|n| at(&runs, &planners(&runs)[0], n).len()).max().unwrap_or(0);
     let plural = if instances == 1 { "instance" } else { "instances" };
-    out += &format!("Strict successes of {instances} seeded {plural} per n:\n\n{}\n", success_table(&runs));
+    out += &format!("Successes of {instances} seeded {plural} per n:\n\n{}\n", success_table(&runs));
     out += &format!("{}\n\n", per_n_sentence(&runs));
+    out += &format!("Ranking by success, paired on the instances: {}\n\n", ranking_sentence(&runs));
+    out += &format!("Arrived without contact (the targets reached, no bodies touching, intrusions allowed):\n\n{}\n", arrived_table(&runs));
     out += &format!(
-        "Mean compute per replan of a UAV, s (median over the runs of the cell, capped runs included):\n\n{}\n",
+        "Mean compute per replan of a UAV, s (median over the runs of the cell, runs not completed included):\n\n{}\n",
         compute_table(&runs)
     );
     out
@@ -146,9 +218,11 @@ pub fn section(exps: &[Experiment], read: &dyn Fn(&str) -> Option<SummaryTable>)
          DNMPC, CNMPC (n ≤ 8), the QP after Luis & Schoellig, ORCA, buffered Voronoi cells, safety barrier certificates, APF and \
          Hybrid A* (planar cases only). Whose parameters each flies with: the authors' defaults for ORCA (RVO2's), luis_qp and \
          Hybrid A* (Dolgov et al.'s primitives, our grid); the paper's for DNMPC and CNMPC; ours for BVC's deadlock thresholds, CBF's γ \
-         and APF's gains (docs/field-benchmark.md; no tuning protocol has been run yet). A cell is k/N: the runs with outcome `success` and safety \
-         `clear` (strict success) among the N seeded instances flown at that n; \"c capped\" counts the runs stopped by the per-run \
-         wall cap (they did not succeed and are never dropped); \"—\" marks a size the planner does not fly (cnmpc above n = 8, \
+         and APF's gains (docs/field-benchmark.md; no tuning protocol has been run yet). A cell is k/N: the runs with outcome `success` (the targets \
+         reached with no violation deeper than the report's 1 mm safety tolerance, the rule of the claims; the zero-tolerance reading \
+         is in each family's safety table) among the N seeded instances flown at that n; \"c not completed\" counts the runs the \
+         harness's safety net stopped once the planner's own CPU time passed its limit: no verdict on the planner, never dropped, never \
+         a failure. No wall clock decides an outcome; \"—\" marks a size the planner does not fly (cnmpc above n = 8, \
          hybrid_astar on the 3-D random transitions). The make-reproduce subset flies fewer instances than `--full`.\n\n"
     );
     for f in &families {
@@ -161,7 +235,7 @@ pub fn section(exps: &[Experiment], read: &dyn Fn(&str) -> Option<SummaryTable>)
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::render::field_runs::tests::{capped_failure, row};
+    use crate::render::field_runs::tests::{not_completed_failure, row};
 
     fn runs() -> Vec<FieldRun> {
         let mut rows = Vec::new();
@@ -169,23 +243,47 @@ mod tests {
             rows.push(row("orca", 4, k, "success", "clear", "", 12.0));
             rows.push(row("dnmpc", 4, k, if k < 3 { "success" } else { "collision" }, "clear", "", 15.0));
             rows.push(row("orca", 32, k, if k == 0 { "success" } else { "timeout" }, if k == 0 { "graze" } else { "clear" }, "", 30.0));
-            let capped = if k < 2 { capped_failure() } else { String::new() };
-            rows.push(row("dnmpc", 32, k, if k < 2 { "solver_failure" } else { "success" }, "clear", &capped, 40.0));
+            let stopped = if k < 2 { not_completed_failure() } else { String::new() };
+            rows.push(row("dnmpc", 32, k, if k < 2 { "not_completed" } else { "success" }, "clear", &stopped, 40.0));
         }
         rows.iter().map(FieldRun::of_row).collect()
     }
 
     #[test]
-    fn the_table_lists_k_of_n_per_planner_and_size_with_the_capped_runs() {
+    fn the_table_lists_k_of_n_per_planner_and_size_with_the_runs_not_completed() {
         let t = success_table(&runs());
         assert!(t.starts_with("| planner | n = 4 | n = 32 |\n|---|---|---|\n"), "{t}");
-        assert!(t.contains("| orca | 4/4 | 0/4 |"), "a graze is not a strict success: {t}");
-        assert!(t.contains("| dnmpc | 3/4 | 2/4 (2 capped) |"), "{t}");
+        assert!(t.contains("| orca | 4/4 | 1/4 |"), "a graze within the tolerance is a success: {t}");
+        assert!(t.contains("| dnmpc | 3/4 | 2/4 (2 not completed) |"), "{t}");
         let s = per_n_sentence(&runs());
-        assert!(s.contains("n = 4: all 4 of 4: orca (too few instances to say every instance); no run capped"), "{s}");
-        assert!(s.contains("n = 32: no planner succeeds on all 4 (best: 2); capped: dnmpc (2 capped)"), "{s}");
+        assert!(s.contains("n = 4: all 4 of 4: orca (too few instances to say every instance); every run completed"), "{s}");
+        assert!(s.contains("n = 32: no planner succeeds on all 4 (best: 2); not completed: dnmpc (2)"), "{s}");
         let c = compute_table(&runs());
         assert!(c.contains("| orca | 4.00e-3 | 3.20e-2 |"), "{c}");
+    }
+
+    #[test]
+    fn a_ranking_is_stated_only_where_the_paired_tests_resolve_it() {
+        // Too few instances: no test.
+        assert!(
+            ranking_sentence(&runs()).contains("n = 4: too few instances to rank (4 shared by the 2 planners"),
+            "{}",
+            ranking_sentence(&runs())
+        );
+        // 16 instances: a succeeds on all, b on 6 of them, c on 15.
+        let mut rows = Vec::new();
+        for k in 0..16 {
+            rows.push(row("a", 8, k, "success", "clear", "", 10.0));
+            rows.push(row("b", 8, k, if k < 6 { "success" } else { "timeout" }, "clear", "", 10.0));
+            rows.push(row("c", 8, k, if k < 15 { "success" } else { "timeout" }, "clear", "", 10.0));
+        }
+        let r: Vec<FieldRun> = rows.iter().map(FieldRun::of_row).collect();
+        let s = ranking_sentence(&r);
+        assert!(s.starts_with("n = 8 (16 instances, 3 planners): Cochran's Q = "), "{s}");
+        // a vs b: 10 discordant, p = 2 / 1024; c vs b: 9 vs 0; a vs c: 1 vs 0, not resolved.
+        assert!(s.contains("a over b (10 vs 0 instances won alone, Holm p = "), "{s}");
+        assert!(s.contains("c over b (9 vs 0 instances won alone"), "{s}");
+        assert!(!s.contains("a over c") && s.contains("every other pair not resolved"), "{s}");
     }
 
     #[test]

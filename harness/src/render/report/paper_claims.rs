@@ -65,13 +65,14 @@ fn checkable(text: &str, holds: Option<bool>) -> bool {
 /// `sections` are (experiment, its verdict if the report computed one: `None` for missing or
 /// partial results and for a section kept from the previous report).
 pub fn table(sections: &[(&str, Option<&Verdict>)], family: &[(String, FamilyClaim)]) -> String {
-    let mut out = String::from(
+    let mut out = format!(
         "## Paper claims\n\nEach checkable claim of the paper once: its verdict on the paper's own layout (the single flight) and across \
          the family experiments that fly it on many layouts (\"holds on k of n\"; a census of all layouts gives the exact share, a sample \
          its Wilson 95 % interval; a comparison of two planners reads first the layouts where both arrived). Links go to the sections.\n\n\
          The provenance column says whose words a row is: the paper's claim (its figure or table), or our reading of it where the \
-         paper gives no threshold or we add one (\"ours\" in the claim).\n\n\
+         paper gives no threshold or we add one (\"ours\" in the claim).\n\n{}\n\n\
          | claim | whose words | on the paper's layout | across the family |\n|---|---|---|---|\n",
+        super::words::PAIRED_READING
     );
     for name in PAPER {
         let v = match sections.iter().find(|(n, _)| n == name) {

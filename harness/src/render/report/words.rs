@@ -1,7 +1,9 @@
 //! Plain words for the summary columns the report names in sentences and headers, and the
 //! wording rules a referee would hold the report to: "graze" only within the safety tolerance
-//! (deeper is an intrusion, with its depth and duration), and a claim over several planners
-//! names the planner that fails it.
+//! (deeper is an intrusion, with its depth and duration), a claim over several planners
+//! names the planner that fails it, "every instance" needs 16 instances, a signed-rank test
+//! is quoted only where its p could fall below 0.05, and a paired verdict says what its
+//! interval and its test each answer.
 
 use crate::columns::summary as S;
 
@@ -78,6 +80,39 @@ pub fn all_instances(all: &[&str], best: usize, n: usize) -> String {
     }
 }
 
+/// Fewest nonzero paired differences at which the exact two-sided Wilcoxon signed-rank test
+/// can reach p < `alpha`: its smallest p at n pairs is 2 / 2ⁿ (every difference of one sign).
+pub fn fewest_pairs_to_test(alpha: f64) -> usize {
+    (1..64).find(|&n| 2.0 / 2f64.powi(n as i32) < alpha).unwrap_or(64)
+}
+
+/// The signed-rank test of the paired differences `d` in words: "Wilcoxon p = 0.01196", or
+/// below [`fewest_pairs_to_test`] nonzero differences "too few pairs to test (2; p < 0.05
+/// needs 6)": a p of 0.5 at 2 pairs is the smallest there is, not evidence of no difference.
+pub fn signed_rank_words(d: &[f64], alpha: f64) -> String {
+    let nonzero = d.iter().filter(|x| x.is_finite() && **x != 0.0).count();
+    let need = fewest_pairs_to_test(alpha);
+    if nonzero < need {
+        return too_few_pairs(nonzero, alpha);
+    }
+    let p = crate::results::stats::wilcoxon::signed_rank(d).map_or(f64::NAN, |t| t.p_value);
+    format!("Wilcoxon p = {}", super::data::fmt_num(p))
+}
+
+/// "too few pairs to test (2; p < 0.05 needs 6)".
+pub fn too_few_pairs(n: usize, alpha: f64) -> String {
+    // 1 − 0.95 is 0.050000000000000044 in floating point: the level as it is written.
+    let level = (alpha * 1e4).round() / 1e4;
+    format!("too few pairs to test ({n}; p < {level} needs {})", fewest_pairs_to_test(alpha))
+}
+
+/// What a paired verdict's two numbers answer, in one line: they can disagree without either
+/// being wrong (an interval that includes 1 beside p < 0.05 is a consistent, small difference).
+pub const PAIRED_READING: &str = "A paired verdict gives two answers: the median ratio's bootstrap interval says how large the typical \
+     difference is, and the Wilcoxon signed-rank p says whether one planner is lower on most pairs, whatever the size; an interval \
+     that includes 1 beside p < 0.05 is a consistent difference smaller than the interval's width, and the test is quoted only where \
+     its p could fall below 0.05 (6 pairs or more).";
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -87,6 +122,18 @@ mod tests {
         assert_eq!(all_instances(&["orca"], 32, 32), "every instance (N = 32): orca");
         assert_eq!(all_instances(&["orca"], 1, 1), "all 1 of 1: orca (too few instances to say every instance)");
         assert_eq!(all_instances(&[], 3, 4), "no planner succeeds on all 4 (best: 3)");
+    }
+
+    #[test]
+    fn a_signed_rank_test_is_quoted_only_where_it_can_reach_five_percent() {
+        // 2 / 2^5 = 0.0625 cannot reach 0.05; 2 / 2^6 = 0.03125 can.
+        assert_eq!(fewest_pairs_to_test(0.05), 6);
+        assert_eq!(fewest_pairs_to_test(0.01), 8);
+        assert_eq!(signed_rank_words(&[0.1, 0.2], 0.05), "too few pairs to test (2; p < 0.05 needs 6)");
+        // Zero differences carry no sign: five nonzero of seven are still too few.
+        assert_eq!(signed_rank_words(&[0.1, 0.2, 0.3, 0.4, 0.5, 0.0, 0.0], 0.05), "too few pairs to test (5; p < 0.05 needs 6)");
+        // Six differences of one sign: the exact p is 2 / 64.
+        assert_eq!(signed_rank_words(&[0.1, 0.2, 0.3, 0.4, 0.5, 0.6], 0.05), "Wilcoxon p = 0.03125");
     }
 
     #[test]

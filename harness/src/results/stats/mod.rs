@@ -7,6 +7,7 @@
 //!
 //! One concept per file: [`wilson`], [`bootstrap`], [`cluster`], [`wilcoxon`] are the methods
 //! (the first and last checked against statsmodels/SciPy reference values in their tests),
+//! [`matched`] tests matched success/failure outcomes (McNemar, Cochran's Q, Holm),
 //! [`groups`] says which summary columns group and pair the runs, [`safety`] grades how deep
 //! runs went into a safety distance. The tables are computed from summary rows, so
 //! `run` and `merge` produce the same files. The settings below are recorded in
@@ -15,6 +16,7 @@
 pub mod bootstrap;
 pub mod cluster;
 pub mod groups;
+pub mod matched;
 pub mod outcomes;
 pub mod paired;
 pub mod safety;
