@@ -4,6 +4,7 @@
 # and for CI and contributors:
 #   make lint            rustfmt --check and clippy -D warnings on every target
 #   make test-no-ipopt   the planners crate without the `ipopt` feature (no libipopt needed)
+#   make build-no-ipopt  the same, built only (what CI checks)
 
 CARGO ?= cargo
 RELEASE := --release --locked
@@ -15,7 +16,7 @@ APT_PACKAGES := coinor-libipopt1v5 python3
 SUDO := $(shell [ "$$(id -u)" -eq 0 ] || echo sudo)
 EXPERIMENTS := $(sort $(wildcard experiments/*.toml))
 
-.PHONY: reproduce reproduce-full test deps build bench clean-results lint fmt-check test-no-ipopt solver-instances bench-peers
+.PHONY: reproduce reproduce-full test deps build bench clean-results lint fmt-check test-no-ipopt build-no-ipopt solver-instances bench-peers
 
 deps:
 	@command -v $(CARGO) >/dev/null || { echo "cargo not found: install Rust (https://rustup.rs)"; exit 1; }
@@ -67,6 +68,11 @@ lint: fmt-check
 
 test-no-ipopt:
 	$(CARGO) test $(RELEASE) -p planners
+
+# The planners crate builds without the `ipopt` feature (CI: the build alone; its dev-dependencies'
+# other feature set would rebuild a part of the tree for the tests).
+build-no-ipopt:
+	$(CARGO) build $(RELEASE) -p planners --no-default-features --features open
 
 bench: deps
 	$(CARGO) bench --locked -p harness --bench dnmpc_step --bench planner_step --bench backends

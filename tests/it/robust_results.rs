@@ -14,7 +14,9 @@ const BIN: &str = env!("CARGO_BIN_EXE_swarmbench");
 const SCEN: &str = include_str!("../../experiments/scenarios/paper_3uav.toml");
 const EXP: &str = include_str!("../../experiments/paper_3uav.toml");
 
-/// The paper experiment with its scenario capped at `cap` seconds, into `dir`.
+/// The paper experiment with its scenario capped at `cap` seconds, into `dir`, without its
+/// trajectory export (thirteen more files of the same kind: every file operation is still
+/// interrupted, in fewer runs).
 fn experiment(dir: &Path, cap: f64, seeds: &str) -> PathBuf {
     std::fs::create_dir_all(dir).unwrap();
     std::fs::write(dir.join("s.toml"), SCEN.replace("time_cap_s = 60.0", &format!("time_cap_s = {cap}"))).unwrap();
@@ -25,6 +27,8 @@ fn experiment(dir: &Path, cap: f64, seeds: &str) -> PathBuf {
                 "scenario = \"s.toml\"".to_string()
             } else if l.starts_with("seed =") {
                 seeds.to_string()
+            } else if l.starts_with("export_trajectories =") {
+                String::new()
             } else {
                 l.to_string()
             }

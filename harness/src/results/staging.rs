@@ -79,6 +79,7 @@ impl Staging {
         }
         locks.push(lock::lock(target, Mode::Exclusive)?);
         recover(target)?;
+        refuse_foreign_folder(target)?;
         let nanos = std::time::SystemTime::now().duration_since(std::time::UNIX_EPOCH).map(|d| d.as_nanos()).unwrap_or(0);
         let dir = parent.join(format!(".{}.staging-{}-{nanos}", name_of(target), std::process::id()));
         let mut a = active();
@@ -130,7 +131,11 @@ impl Staging {
 /// written (a complete folder is only ever replaced as a whole).
 pub fn up_to_date(target: &Path, fingerprint: &str) -> bool {
     verify_results(target).is_ok_and(|m| {
-        let failed = m["runs"].as_array().is_some_and(|runs| runs.iter().any(|r| r.get("failure").is_some()));
+        // A run the compute limit stopped is the benchmark's design, not a failure: flying it
+        // again gives the same result.
+        let failed_run =
+            |r: &serde_json::Value| r.get("failure").is_some_and(|f| !f.as_str().is_some_and(sim::compute_limit::is_not_completed));
+        let failed = m["runs"].as_array().is_some_and(|runs| runs.iter().any(failed_run));
         m["fingerprint"].as_str() == Some(fingerprint) && !failed
     })
 }
@@ -145,6 +150,31 @@ impl Drop for Staging {
             a.retain(|d| d != &self.dir);
         }
     }
+}
+
+/// Refuses to replace a folder that holds something other than results: a non-empty folder
+/// needs a `manifest.json` (complete results of any command) or only shard folders and their
+/// locks (a sharded experiment before its merge). `merge --out` given the parent of the experiment folders, or
+/// `run --out .` with an experiment named like a source folder, would otherwise delete it.
+fn refuse_foreign_folder(target: &Path) -> Result<()> {
+    let Ok(entries) = std::fs::read_dir(target) else { return Ok(()) };
+    let names: Vec<String> = entries.flatten().map(|e| e.file_name().to_string_lossy().into_owned()).collect();
+    // A shard folder's lock sits beside it: `.shard-I-of-N.lock`.
+    let shard_entry =
+        |n: &str| is_shard_folder(n) || n.strip_prefix('.').and_then(|n| n.strip_suffix(".lock")).is_some_and(is_shard_folder);
+    if names.iter().any(|n| n == "manifest.json") || names.iter().all(|n| shard_entry(n)) {
+        return Ok(());
+    }
+    let mut shown: Vec<&str> = names.iter().map(String::as_str).take(3).collect();
+    shown.sort_unstable();
+    let reason = format!(
+        "{} exists and is not a results folder (no manifest.json; it holds {}{}): refusing to replace it; give an empty or new \
+         folder, or the results folder of an earlier run",
+        target.display(),
+        shown.join(", "),
+        if names.len() > 3 { ", …" } else { "" }
+    );
+    Err(Error::Input(planners::InputError::field(Path::new("swarmbench"), planners::FieldError::new("--out", reason))))
 }
 
 /// Finishes or undoes an interrupted swap of `target` and removes what an interrupted run left
@@ -447,6 +477,26 @@ mod tests {
         assert!(target.join("shard-0-of-2/x").is_file());
         let names: Vec<_> = std::fs::read_dir(d.path()).unwrap().flatten().map(|e| e.file_name()).collect();
         assert_eq!(names, ["exp"]);
+    }
+
+    #[test]
+    fn a_folder_that_holds_no_results_is_never_replaced() {
+        let d = tempfile::tempdir().unwrap();
+        // The parent of experiment folders (merge --out given run's --out), or a source folder.
+        let parent = d.path().join("results");
+        crate::results::output::write_file(&parent.join("other_experiment/manifest.json"), b"{}").unwrap();
+        crate::results::output::write_file(&parent.join("notes.txt"), b"mine").unwrap();
+        let err = Staging::begin(&parent, None).unwrap_err().to_string();
+        assert!(err.contains("is not a results folder") && err.contains("notes.txt") && err.contains("--out"), "{err}");
+        assert_eq!(std::fs::read(parent.join("notes.txt")).unwrap(), b"mine");
+        // Empty, absent, results, or only shard folders: allowed.
+        std::fs::create_dir_all(d.path().join("empty")).unwrap();
+        assert!(Staging::begin(&d.path().join("empty"), None).is_ok());
+        assert!(Staging::begin(&d.path().join("absent"), None).is_ok());
+        assert!(Staging::begin(&parent.join("other_experiment"), None).is_ok());
+        std::fs::create_dir_all(d.path().join("sharded/shard-0-of-2")).unwrap();
+        std::fs::write(d.path().join("sharded/.shard-0-of-2.lock"), b"").unwrap();
+        assert!(Staging::begin(&d.path().join("sharded"), None).is_ok());
     }
 
     #[test]
