@@ -57,8 +57,10 @@ reproduce-full: build
 	$(BIN) report --experiments experiments --results $(RESULTS); \
 	echo "make reproduce-full: $$(( $$(date +%s) - start )) s of experiments"
 
+# Tests wait on processes and fsync as much as on the CPU: two test threads per CPU (the root
+# test binary took 83 s with 2 threads and 67 s with 4 on two cores). RUST_TEST_THREADS overrides.
 test: deps
-	$(WORKSPACE_BUILD)
+	RUST_TEST_THREADS=$${RUST_TEST_THREADS:-$$(( $$(nproc) * 2 ))} $(WORKSPACE_BUILD)
 
 fmt-check:
 	$(CARGO) fmt --all -- --check
