@@ -11,7 +11,8 @@
 //!   (n, instance, seed) the experiment flew, a run that did not succeed counting as a failure
 //!   (ratio +∞): the plateau of a planner's profile is its success rate.
 //!
-//! The x axis is log scale: the sizes double from one value to the next.
+//! The x axis is log scale: the sizes double from one value to the next. Each planner's points
+//! sit slightly to one side of their size ([`dodge`]), so that no line hides another.
 
 use super::field_runs::{at, planners, sizes, FieldRun};
 use crate::error::Result;
@@ -37,12 +38,21 @@ fn legend(runs: &[FieldRun], planner: &str) -> String {
     }
 }
 
+/// The factor by which planner `k` of `count` is shifted along the log-scale n axis, so that
+/// lines with equal values lie side by side instead of on top of each other: 4 % of a doubling
+/// apart, centred on the size (±12 % of n for seven planners, well inside the ×2 between sizes).
+fn dodge(k: usize, count: usize) -> f64 {
+    2f64.powf(0.04 * (k as f64 - (count as f64 - 1.0) / 2.0))
+}
+
 /// One line per planner over the swarm sizes: `point` turns the planner's runs at one n (never
 /// empty) into that size's point, or `None` for no point there.
 fn lines(runs: &[FieldRun], point: impl Fn(&[&FieldRun]) -> Option<(f64, f64, f64)>) -> Vec<BandSeries> {
-    planners(runs)
-        .iter()
-        .map(|p| BandSeries {
+    let all = planners(runs);
+    let count = all.len();
+    all.iter()
+        .enumerate()
+        .map(|(k, p)| BandSeries {
             name: legend(runs, p),
             points: sizes(runs)
                 .into_iter()
@@ -51,7 +61,7 @@ fn lines(runs: &[FieldRun], point: impl Fn(&[&FieldRun]) -> Option<(f64, f64, f6
                     if here.is_empty() {
                         return None;
                     }
-                    point(&here).map(|(mid, lo, hi)| BandPoint { x: n as f64, mid, lo, hi })
+                    point(&here).map(|(mid, lo, hi)| BandPoint { x: n as f64 * dodge(k, count), mid, lo, hi })
                 })
                 .collect(),
         })
@@ -134,6 +144,15 @@ pub fn write(dir: &Path, title: &str, rows: &[Row], settings: &Settings) -> Resu
 
 #[cfg(test)]
 mod tests {
+    #[test]
+    fn dodged_points_are_distinct_centred_and_far_inside_the_next_size() {
+        let xs: Vec<f64> = (0..7).map(|k| super::dodge(k, 7)).collect();
+        assert!(xs.windows(2).all(|w| w[1] > w[0]), "{xs:?}");
+        assert!((xs[3] - 1.0).abs() < 1e-12 && (xs[0] * xs[6] - 1.0).abs() < 1e-12, "{xs:?}");
+        assert!(xs[6] < 1.2 && xs[0] > 1.0 / 1.2, "{xs:?}");
+        assert_eq!(super::dodge(0, 1), 1.0);
+    }
+
     use super::super::field_runs::tests::{not_completed_failure, row};
     use super::*;
 
