@@ -127,7 +127,7 @@ pub fn write(dir: &Path, title: &str, rows: &[Row], settings: &Settings) -> Resu
         series: median_lines(&runs, |r| r.compute_per_replan_s, settings),
     };
     for (stem, what, panel) in [
-        ("field_success", format!("success rate (1 mm safety tolerance), Wilson {pct} % bands"), rate),
+        ("field_success", format!("success rate at 1 mm, Wilson {pct} % bands"), rate),
         ("field_makespan", format!("makespan, bootstrap {pct} % bands"), makespan),
         ("field_compute", format!("compute per replan, bootstrap {pct} % bands"), compute),
     ] {
