@@ -41,7 +41,8 @@ pub mod summary {
         "outcome",
         "",
         "the first that holds of `collision` (bodies in contact), `intrusion` (a safety limit violated deeper than \
-         `safety_tolerance_m`), `solver_failure`, `deadlock`, `timeout`, `success` (docs/statistics)",
+         `safety_tolerance_m`), `solver_failure`, `not_completed` (stopped by `max_planner_cpu_s`: no verdict on the planner), \
+         `deadlock`, `timeout`, `success` (docs/statistics)",
     );
     pub const DEADLOCK_TIME_S: Column = col(
         "deadlock_time_s",
