@@ -110,9 +110,9 @@ fn per_n_sentence(runs: &[FieldRun]) -> String {
 /// pair is ranked only where its adjusted p < 0.05. Below the fewest instances at which a
 /// McNemar test can reach p < 0.05, the sentence says so instead of testing.
 fn ranking_sentence(runs: &[FieldRun]) -> String {
-    use crate::results::stats::matched::{cochran_q, holm, mcnemar_exact, mcnemar_fewest_discordant};
+    use crate::results::stats::matched::{cochran_q, fewest_to_reach, holm, mcnemar_exact};
     const ALPHA: f64 = 0.05;
-    let need = mcnemar_fewest_discordant(ALPHA);
+    let need = fewest_to_reach(ALPHA);
     sizes(runs)
         .into_iter()
         .map(|n| {

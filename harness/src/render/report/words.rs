@@ -83,7 +83,7 @@ pub fn all_instances(all: &[&str], best: usize, n: usize) -> String {
 /// Fewest nonzero paired differences at which the exact two-sided Wilcoxon signed-rank test
 /// can reach p < `alpha`: its smallest p at n pairs is 2 / 2ⁿ (every difference of one sign).
 pub fn fewest_pairs_to_test(alpha: f64) -> usize {
-    (1..64).find(|&n| 2.0 / 2f64.powi(n as i32) < alpha).unwrap_or(64)
+    crate::results::stats::matched::fewest_to_reach(alpha)
 }
 
 /// The signed-rank test of the paired differences `d` in words: "Wilcoxon p = 0.01196", or

@@ -27,9 +27,10 @@ pub fn mcnemar_exact(b: usize, c: usize) -> f64 {
     (2.0 * tail).min(1.0)
 }
 
-/// Fewest discordant instances at which McNemar's exact test can reach p < `alpha` (all of
-/// them one way: p = 2 / 2ⁿ).
-pub fn mcnemar_fewest_discordant(alpha: f64) -> usize {
+/// Fewest paired observations at which a two-sided exact test whose most extreme outcome is
+/// every observation of one sign (p = 2 / 2ⁿ) can reach p < `alpha`: McNemar's on the
+/// discordant instances, and the Wilcoxon signed-rank test on the nonzero differences alike.
+pub fn fewest_to_reach(alpha: f64) -> usize {
     (1..64).find(|&n| mcnemar_exact(n, 0) < alpha).unwrap_or(64)
 }
 
@@ -83,7 +84,7 @@ mod tests {
         assert_eq!(mcnemar_exact(3, 3), 1.0);
         // 2 · Σ_{i ≤ 10} C(40, i) / 2⁴⁰ = 0.0022214337732 (exact rational arithmetic).
         assert!((mcnemar_exact(10, 30) - 0.0022214337732).abs() < 1e-12, "{}", mcnemar_exact(10, 30));
-        assert_eq!(mcnemar_fewest_discordant(0.05), 6);
+        assert_eq!(fewest_to_reach(0.05), 6);
     }
 
     #[test]
